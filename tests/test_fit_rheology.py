@@ -189,10 +189,15 @@ def run(args):
     return runner.invoke(app, args)
 
 
+# the example files give dynamic viscosity (density needed) of a fluid whose critical shear
+# rate follows time-temperature superposition (fluids/examples/make_examples.py)
+EXAMPLE_FLAGS = ("--density", "976", "--shift-critical-rate")
+
+
 def test_cli_fit_both_examples_and_validate(tmp_path):
     for example in ("lsd2_rheometer.csv", "lsd2_trios.txt"):
         out = tmp_path / f"{example}.yaml"
-        res = run(["fit-rheology", str(EXAMPLES / example), "--out", str(out)])
+        res = run(["fit-rheology", str(EXAMPLES / example), "--out", str(out), *EXAMPLE_FLAGS])
         assert res.exit_code == 0, res.output
         data = yaml.safe_load(out.read_text())
         assert data["kind"] == "fluid"
@@ -208,7 +213,7 @@ def test_cli_fit_both_examples_and_validate(tmp_path):
 
 def test_cli_json_dow_corning(tmp_path):
     res = run(["fit-rheology", str(EXAMPLES / "lsd2_rheometer.csv"), "--out", str(tmp_path / "f.yaml"),
-               "--temperature-law", "dow_corning", "--format", "json"])
+               "--temperature-law", "dow_corning", "--format", "json", *EXAMPLE_FLAGS])
     assert res.exit_code == 0, res.output
     rep = json.loads(res.stdout)
     assert rep["temperature_fit"]["law"] == "dow_corning"
@@ -219,7 +224,7 @@ def test_cli_json_dow_corning(tmp_path):
 def _bad(tmp_path, text, *extra, encoding="utf-8"):
     f = tmp_path / "bad.csv"
     f.write_bytes(text.encode(encoding))
-    res = run(["fit-rheology", str(f), "--out", str(tmp_path / "x.yaml"), *extra])
+    res = run(["fit-rheology", str(f), "--out", str(tmp_path / "x.yaml"), "--base", "lsd2", *extra])
     return res
 
 
@@ -268,10 +273,11 @@ def test_subprocess_fit_rheology(tmp_path):
     out = tmp_path / "sub.yaml"
     proc = subprocess.run(
         [sys.executable, "-m", "awdcli", "fit-rheology", str(EXAMPLES / "lsd2_trios.txt"),
-         "--out", str(out), "--format", "json"],
+         "--out", str(out), "--format", "json", *EXAMPLE_FLAGS],
         capture_output=True, text=True, timeout=120,
     )
     assert proc.returncode == 0, proc.stderr
+    assert "kinematic viscosity from density 976 kg/m^3 at 25 C (--density)" in proc.stderr
     rep = json.loads(proc.stdout)
     assert rep["file_kind"] == "trios"
     assert rep["temperature_fit"]["temperature_constant_A"] == pytest.approx(1.37, abs=0.05)
@@ -357,7 +363,7 @@ def test_cli_fluid_file_used_by_a_case_at_once(tmp_path, monkeypatch):
 
     monkeypatch.setattr(outputs, "save_figure", keep)
     out = tmp_path / "fitted.yaml"
-    res = run(["fit-rheology", str(EXAMPLES / "lsd2_rheometer.csv"), "--out", str(out),
+    res = run(["fit-rheology", str(EXAMPLES / "lsd2_rheometer.csv"), "--out", str(out), *EXAMPLE_FLAGS,
                "--format", "json"])
     assert res.exit_code == 0, res.output
     # the report: every parameter with its standard error, R^2 per step and across steps

@@ -16,17 +16,25 @@ from awdcli.errors import InputError
 _HELP = """Fit silicone rheology from rotational-rheometer flow sweeps (thesis 5.2, 5.5).
 
 For each temperature step: nominal (zero-shear) viscosity, critical shear rate and slope m of
-the Tung-Linden law (eq. 5.4), with standard errors and R^2; across steps: the temperature
-law (log-log constant A, eq. 5.1, or the Dow Corning law, eq. 5.2). FILE is a plain CSV
-(columns shear_rate_1ps, viscosity_Pas or kinematic_viscosity_cSt or shear_stress_Pa,
-temperature_C; several temperatures in one file) or a TRIOS-style text export.
+the Tung-Linden law (eq. 5.4), with standard errors and R^2. Then one global fit of the whole
+law to every point: nu0 at 25 C, the temperature constant (log-log A, eq. 5.1, or the Dow
+Corning slope B, eq. 5.2, fitted unless --dow-corning-slope thesis), one critical shear rate
+and one slope m (with --shift-critical-rate, the critical rate follows time-temperature
+superposition). The fluid file takes the global values. FILE is a plain CSV (columns
+shear_rate_1ps, viscosity_Pas or kinematic_viscosity_cSt or shear_stress_Pa, temperature_C;
+several temperatures in one file) or a TRIOS-style text export.
+
+Dynamic viscosity and shear stress become kinematic viscosity with the fluid's density
+(nu = mu / rho(T)): give it with --density (and --expansion), or name the fluid it comes
+from with --base; a dynamic-viscosity file without either is refused. Two sweeps at the same
+temperature are refused unless --merge-duplicates.
 
 Writes the fluid file (--out, a `kind: fluid` file a study can use at once), a JSON fit
-report with residuals, a CSV of data, fit and residuals, and a figure on log axes. Density,
-thermal expansion and the thermal properties come from --base (a library fluid or a file).
+report with residuals, a CSV of data, fit and residuals, and a figure on log axes. Thermal
+properties the rheometer does not measure come from --base (default lsd2).
 `--format json` prints the report on stdout.
 
-Example: awdcli fit-rheology fluids/examples/lsd2_trios.txt --out fluids/myfluid.yaml
+Example: awdcli fit-rheology fluids/examples/lsd2_trios.txt --density 976 --shift-critical-rate --out fluids/myfluid.yaml
 """
 HELP = help_text(_HELP)
 
@@ -36,6 +44,16 @@ class Law(str, Enum):
 
     log_log = "log_log"
     dow_corning = "dow_corning"
+
+
+class Slope(str, Enum):
+    """Slope B of the Dow Corning law: fitted, or the thesis's 722.5 + 3.2e-5 nu0 (eq. 5.2)."""
+
+    free = "free"
+    thesis = "thesis"
+
+
+DEFAULT_BASE = "lsd2"
 
 
 def _figure(result, path: Path, title: str):
@@ -65,8 +83,12 @@ def _figure(result, path: Path, title: str):
         eq = "5.1" if result.temperature.law == "log_log" else "5.2"
         ax2.semilogy(
             tt, result.temperature.nu(tt + 273.15) * 1e6, "-", color="C3",
-            label=f"{result.temperature.law} law (eq. {eq}) fit",
+            label=f"{result.temperature.law} law (eq. {eq}) fitted to the steps",
         )
+    gf = result.global_fit
+    tt = np.linspace(min(t_c.min(), 25.0), t_c.max(), 100)
+    ax2.semilogy(tt, gf.nu_t(tt + 273.15) * 1e6, "--", color="C0",
+                 label="global fit of all points (written to the fluid file)")
     ax2.set_xlabel("temperature [C]")
     ax2.set_ylabel("zero-shear kinematic viscosity [cSt]")
     ax2.set_title("Viscosity vs temperature")
@@ -113,11 +135,31 @@ def register(app: typer.Typer) -> None:
         name: Optional[str] = typer.Option(
             None, "--name", help="Fluid name (default: stem of --out)."
         ),
-        base: str = typer.Option(
-            "lsd2", "--base", help="Fluid giving density, expansion and thermal properties."
+        base: Optional[str] = typer.Option(
+            None, "--base",
+            help="Fluid (library name or file) giving density, expansion and thermal "
+            f"properties (default: {DEFAULT_BASE}; its density is used for dynamic data only "
+            "when named here).",
+        ),
+        density: Optional[float] = typer.Option(
+            None, "--density", min=100.0, max=3000.0,
+            help="Fluid density at 25 C [kg/m^3], to convert dynamic viscosity or stress.",
+        ),
+        expansion: Optional[float] = typer.Option(
+            None, "--expansion", min=0.0, max=0.01,
+            help="Volumetric thermal expansion coefficient [1/K] (default: the base fluid's).",
         ),
         law: Law = typer.Option(
             Law.log_log, "--temperature-law", help="Temperature law across steps."
+        ),
+        slope: Slope = typer.Option(
+            Slope.free, "--dow-corning-slope",
+            help="Dow Corning law: fit its slope B [K] (free) or hold the thesis's "
+            "722.5 + 3.2e-5 nu0[cSt] (thesis).",
+        ),
+        merge_duplicates: bool = typer.Option(
+            False, "--merge-duplicates",
+            help="Fit flow sweeps at the same temperature as one step (else refused).",
         ),
         fit_temperature: bool = typer.Option(
             True, "--fit-temperature/--no-fit-temperature",
@@ -138,18 +180,45 @@ def register(app: typer.Typer) -> None:
 
         from awdcli.config import load_fluid
         from awdcli.config.fitted import file_mapping, fit_output_paths, fitted_config
-        from awdcli.config.rheometer import load_rheometer
+        from awdcli.config.rheometer import implausible_rows, load_rheometer
         from awdcli.outputs import write_json, write_table, write_text
         from awdcli.visco import fit as vfit
         from awdcli.visco import rheology
 
-        base_fluid = load_fluid(base)
+        data = load_rheometer(file, merge_duplicates=merge_duplicates)
+        src = str(file)
+        base_fluid = load_fluid(base or DEFAULT_BASE)
+        dynamic = any(s.quantity != "kinematic_viscosity_m2ps" for s in data.steps)
+        if dynamic and density is None and base is None:
+            raise InputError(
+                "the file gives dynamic viscosity or shear stress; converting it to kinematic "
+                "viscosity needs the fluid's density: give --density [kg/m^3] (and "
+                "--expansion [1/K]), or --base FLUID to take them from a fluid",
+                file=src, field="density",
+            )
+        update = {}
+        if density is not None:
+            update["density_kg_per_m3"] = density
+        if expansion is not None:
+            update["thermal_expansion_per_K"] = expansion
+        base_fluid = base_fluid.model_copy(update=update)
+        rho_src = "--density" if density is not None else f"--base {base_fluid.name}"
+        if expansion is None:
+            beta_src = f"{base_fluid.name}"
+        else:
+            beta_src = "--expansion"
+        density_note = (
+            f"density {base_fluid.density_kg_per_m3:g} kg/m^3 at 25 C ({rho_src}), thermal "
+            f"expansion {base_fluid.thermal_expansion_per_K:g} 1/K ({beta_src})"
+        )
+        if dynamic:
+            print(f"kinematic viscosity from {density_note}", file=sys.stderr)
         # only the base fluid's density and thermal expansion are used here
         base_params = rheology.from_config(
-            base_fluid.model_copy(update={"temperature_law": "dow_corning"})
+            base_fluid.model_copy(
+                update={"temperature_law": "dow_corning", "dow_corning_slope_K": None}
+            )
         )
-        data = load_rheometer(file)
-        src = str(file)
         if fit_temperature and law is Law.log_log and len(data.steps) < 2:
             raise InputError(
                 f"one temperature step only ({data.steps[0].temperature_K - 273.15:.1f} C): the "
@@ -162,29 +231,49 @@ def register(app: typer.Typer) -> None:
                 vfit.kinematic_from_measured(
                     s.quantity, s.shear_rate_1ps, s.values, s.temperatures_K, base_params
                 ),
+                s.temperatures_K,
             )
             for s in data.steps
         ]
+        for msg in implausible_rows(data, [st[1] for st in steps]):
+            print(f"warning: {src}: {msg}", file=sys.stderr)
+        held_b = base_fluid.dow_corning_slope_K if base_fluid.temperature_law == "dow_corning" else None
         try:
             result = vfit.fit_rheometer(
                 [s.temperature_K for s in data.steps], steps, law=law.value,
                 fit_temperature=fit_temperature,
-                loglog_constant_A=base_fluid.temperature_constant_A,
+                loglog_constant_A=base_fluid.temperature_constant_A or 1.37,
                 shift_critical_rate=shift,
+                dow_corning_slope=slope.value,
+                dow_corning_slope_K=held_b,
             )
         except ValueError as exc:
             raise InputError(str(exc), file=src) from None
+        other = result.better_shift()
+        if other is not None:
+            print(
+                f"warning: {src}: the data fit clearly better "
+                f"{'with' if other else 'without'} --shift-critical-rate (rms log10 "
+                f"residual {result.other_shift.rmse_log10:.3g} against "
+                f"{result.global_fit.rmse_log10:.3g})",
+                file=sys.stderr,
+            )
         fluid_name = name or out.stem
-        ref_c = result.steps[result.reference_step].temperature_K - 273.15
+        gf = result.global_fit
         notes = [
             f"fitted from {Path(src).name} ({data.kind}, {len(data.steps)} temperature steps)",
-            "density, thermal expansion, bulk modulus, conductivity, specific heat from "
-            f"{base_fluid.name}",
-            f"critical shear rate and slope m from the {ref_c:.1f} C step"
-            + (" (critical shear rate shifted to 25 C)" if shift else ""),
+            f"{density_note}; bulk modulus, conductivity, specific heat from {base_fluid.name}",
+            f"nu0, critical shear rate and slope m from one global fit over all {gf.n_points} "
+            "points" + (" (critical shear rate shifted with temperature)" if shift else ""),
         ]
-        if result.temperature is None or result.temperature.loglog_constant_A is None:
-            notes.append(f"temperature constant A from {base_fluid.name}")
+        if law is Law.log_log and gf.loglog_constant_A_se is None:
+            notes.append(f"temperature constant A held at {gf.loglog_constant_A:g}")
+        if law is Law.dow_corning:
+            notes.append(
+                f"Dow Corning slope B = {gf.dow_corning_slope_K:.5g} K "
+                + ("fitted" if gf.dow_corning_slope_K_se is not None else "held (thesis eq. 5.2 form)"
+                   if not held_b else "held from the base fluid")
+            )
         cfg = fitted_config(
             lambda: vfit.fluid_config(
                 result, base_fluid, fluid_name, f"silicone fluid fitted from {Path(src).name}",
@@ -201,6 +290,10 @@ def register(app: typer.Typer) -> None:
             "encoding": data.encoding,
             "metadata": data.metadata,
             "temperature_law": law.value,
+            "dow_corning_slope": slope.value,
+            "density_kg_per_m3": base_fluid.density_kg_per_m3,
+            "thermal_expansion_per_K": base_fluid.thermal_expansion_per_K,
+            "density_source": rho_src,
             **vfit.report(result),
             "step_names": [s.name for s in data.steps],
             "fluid": fluid_dict,
@@ -231,9 +324,24 @@ def register(app: typer.Typer) -> None:
             a = "" if t.loglog_constant_A is None else (
                 f", A = {pm(t.loglog_constant_A, t.loglog_constant_A_se)}"
             )
+            if t.dow_corning_slope_K_se is not None:
+                a = f", B = {pm(t.dow_corning_slope_K, t.dow_corning_slope_K_se)} K"
             lines.append(
-                f"{t.law} law: nu0(25 C) = {pm(t.nu0_m2ps, t.nu0_se_m2ps)} m^2/s{a}, "
+                f"steps' {t.law} law: nu0(25 C) = {pm(t.nu0_m2ps, t.nu0_se_m2ps)} m^2/s{a}, "
                 f"R^2 = {t.r2:.4f}"
             )
+
+        def opt(v, se, unit=""):
+            return "" if v is None else (f"{v:.5g}{unit} (held)" if se is None else pm(v, se) + unit)
+
+        tconst = (
+            f"A = {opt(gf.loglog_constant_A, gf.loglog_constant_A_se)}" if law is Law.log_log
+            else f"B = {opt(gf.dow_corning_slope_K, gf.dow_corning_slope_K_se, ' K')}"
+        )
+        lines.append(
+            f"global fit ({gf.n_points} points): nu0(25 C) = {pm(gf.nu0_m2ps, gf.nu0_se_m2ps)} "
+            f"m^2/s, {tconst}, gc = {pm(gf.shear_rate_crit_1ps, gf.shear_rate_crit_se_1ps)} 1/s, "
+            f"m = {pm(gf.slope_m, gf.slope_m_se)}, R^2 = {gf.r2:.4f}"
+        )
         lines.append(f"wrote {out}, {report_path}, {table_path}, {figure_path}")
         sys.stdout.write("\n".join(lines) + "\n")

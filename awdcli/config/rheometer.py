@@ -30,6 +30,12 @@ Two kinds of file are read, both into SI arrays grouped by temperature step:
 
 Encoding: UTF-8 (with or without BOM), UTF-16 with BOM, else cp1252.  Every problem raises
 :class:`awdcli.errors.InputError` naming the file and the column.
+
+Two flow sweeps at the same temperature (steps within ``STEP_TOLERANCE_K`` of each other;
+in a plain CSV without a step column, a sweep whose shear rates turn back or repeat
+starts a new sweep) are an input error naming both, unless ``merge_duplicates`` asks to
+fit them as one step.  :func:`implausible_rows` names rows whose temperature or viscosity
+is almost surely a units mistake.
 """
 
 from __future__ import annotations
@@ -110,6 +116,8 @@ class RheometerStep:
         The measured quantity [Pa s], [m^2/s] or [Pa].
     temperatures_K : numpy.ndarray
         Temperature of each point [K].
+    rows : numpy.ndarray
+        File row (CSV) or line (TRIOS) number of each point.
     """
 
     name: str
@@ -118,6 +126,7 @@ class RheometerStep:
     quantity: str
     values: np.ndarray
     temperatures_K: np.ndarray
+    rows: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
 
 @dataclass
@@ -163,6 +172,25 @@ def _header_columns(cells: list[str]) -> dict:
         if name is not None and name not in found:
             found[name] = (i, c.strip(), unit)
     return found
+
+
+def _sweeps(idx: list, g) -> list:
+    """Split point indices (in file order) into monotone sweeps of the shear rate.
+
+    A sweep runs up or down in shear rate; a rate that turns back or repeats starts the
+    next sweep.
+    """
+    out, cur, direction = [], [idx[0]], 0
+    for a, b in zip(idx, idx[1:]):
+        d = np.sign(g[b] - g[a])
+        if d == 0 or (direction and d != direction):
+            out.append(cur)
+            cur, direction = [b], 0
+            continue
+        direction = direction or d
+        cur.append(b)
+    out.append(cur)
+    return out
 
 
 def _read_plain(text: str, file: str, encoding: str) -> RheometerData | None:
@@ -212,25 +240,32 @@ def _read_plain(text: str, file: str, encoding: str) -> RheometerData | None:
             groups.setdefault(lab or "", []).append(k)
     else:
         order = np.argsort(t, kind="stable")
-        current, start = None, None
+        bands: list = []
+        start = None
         for k in order:
-            if current is None or t[k] - start > STEP_TOLERANCE_K:
+            if start is None or t[k] - start > STEP_TOLERANCE_K:
                 start = t[k]
-                current = f"{start - 273.15:g} C"
-                groups[current] = []
-            groups[current].append(int(k))
+                bands.append([])
+            bands[-1].append(int(k))
+        for band in bands:
+            sweeps = _sweeps(sorted(band), g)
+            for n, idx in enumerate(sweeps, start=1):
+                label = f"{np.mean(t[idx]) - 273.15:.1f} C"
+                if len(sweeps) > 1:
+                    label += f" (sweep {n}, rows {rownum[idx[0]]}-{rownum[idx[-1]]})"
+                groups[label] = idx
     steps = []
     for name, idx in groups.items():
         idx = np.asarray(sorted(idx))
-        label = str(name) if i_s is not None else f"{np.mean(t[idx]) - 273.15:.1f} C"
         steps.append(
             RheometerStep(
-                name=label,
+                name=str(name),
                 temperature_K=float(np.mean(t[idx])),
                 shear_rate_1ps=g[idx],
                 quantity=QUANTITY_SI[meas],
                 values=v[idx],
                 temperatures_K=t[idx],
+                rows=np.asarray(rownum, dtype=int)[idx],
             )
         )
     steps.sort(key=lambda s: s.temperature_K)
@@ -377,18 +412,105 @@ def _trios_block(lines, i, found, name, block_meta, file, steps) -> int:
             quantity=QUANTITY_SI[meas],
             values=v_arr,
             temperatures_K=t_arr,
+            rows=np.asarray(rownum, dtype=int),
         )
     )
     return j
 
 
-def load_rheometer(path: str | Path) -> RheometerData:
+def _duplicates(data: RheometerData, merge: bool) -> RheometerData:
+    """Refuse (or, with ``merge``, merge) steps at the same temperature."""
+    clusters: list = []
+    for s in data.steps:  # by rising temperature
+        if clusters and s.temperature_K - clusters[-1][-1].temperature_K <= STEP_TOLERANCE_K:
+            clusters[-1].append(s)
+        else:
+            clusters.append([s])
+    dup = next((c for c in clusters if len(c) > 1), None)
+    if dup is None:
+        return data
+    if not merge:
+        names = " and ".join(f"{s.name!r} ({s.temperature_K - 273.15:.1f} C)" for s in dup)
+        raise InputError(
+            f"steps {names} are flow sweeps at the same temperature; fit them as one step "
+            "with --merge-duplicates, or remove one",
+            file=data.path, field="step",
+        )
+    steps = []
+    for c in clusters:
+        if len(c) == 1:
+            steps.append(c[0])
+            continue
+        cat = lambda attr: np.concatenate([getattr(s, attr) for s in c])  # noqa: E731
+        t = cat("temperatures_K")
+        steps.append(
+            RheometerStep(
+                name=" + ".join(s.name for s in c), temperature_K=float(np.mean(t)),
+                shear_rate_1ps=cat("shear_rate_1ps"), quantity=c[0].quantity,
+                values=cat("values"), temperatures_K=t, rows=cat("rows"),
+            )
+        )
+    data.steps = steps
+    return data
+
+
+PLAUSIBLE_TEMPERATURE_C = (-60.0, 300.0)
+"""Temperatures outside this range [C] are almost surely a units mistake."""
+
+PLAUSIBLE_MIN_VISCOSITY_M2PS = 1.0e-6
+"""Kinematic viscosities below 1 cSt [m^2/s] are almost surely a units mistake."""
+
+
+def _rows_text(rows) -> str:
+    rows = [int(r) for r in rows]
+    return ", ".join(str(r) for r in rows[:5]) + (f" and {len(rows) - 5} more" if len(rows) > 5 else "")
+
+
+def implausible_rows(data: RheometerData, nu_m2ps_per_step) -> list[str]:
+    """Warnings naming the rows whose temperature or viscosity is almost surely mistyped.
+
+    Parameters
+    ----------
+    data : RheometerData
+    nu_m2ps_per_step : sequence of numpy.ndarray
+        Kinematic viscosity of each point of each step [m^2/s].
+
+    Returns
+    -------
+    list of str
+        One message per step and kind: a temperature outside -60..300 C, a kinematic
+        viscosity below 1 cSt.
+    """
+    word = "row" if data.kind == "csv" else "line"
+    out = []
+    lo, hi = PLAUSIBLE_TEMPERATURE_C
+    for s, nu in zip(data.steps, nu_m2ps_per_step):
+        rows = s.rows if s.rows.size == s.shear_rate_1ps.size else np.arange(s.shear_rate_1ps.size)
+        t_c = s.temperatures_K - 273.15
+        bad = (t_c < lo) | (t_c > hi)
+        if np.any(bad):
+            out.append(
+                f"step {s.name!r}: {word} {_rows_text(rows[bad])}: temperature "
+                f"{t_c[bad][0]:g} C outside {lo:g}..{hi:g} C (a units mistake? C and K are read)"
+            )
+        bad = np.asarray(nu) < PLAUSIBLE_MIN_VISCOSITY_M2PS
+        if np.any(bad):
+            out.append(
+                f"step {s.name!r}: {word} {_rows_text(rows[bad])}: kinematic viscosity "
+                f"{np.asarray(nu)[bad][0] * 1e6:.3g} cSt below 1 cSt (a units mistake?)"
+            )
+    return out
+
+
+def load_rheometer(path: str | Path, merge_duplicates: bool = False) -> RheometerData:
     """Read a plain-CSV or TRIOS-style rheometer file.
 
     Parameters
     ----------
     path : str or path-like
         The file.
+    merge_duplicates : bool
+        Fit flow sweeps at the same temperature as one step instead of refusing them.
 
     Returns
     -------
@@ -399,13 +521,13 @@ def load_rheometer(path: str | Path) -> RheometerData:
     ------
     InputError
         Unreadable file, no numeric data, unknown or missing units, non-positive shear rate
-        or viscosity, missing temperature.
+        or viscosity, missing temperature, two sweeps at one temperature.
     """
     file = str(path)
     text, encoding = read_text(path)
     if not text.strip():
         raise InputError("empty file: no numeric data", file=file)
-    plain = _read_plain(text, file, encoding)
-    if plain is not None:
-        return plain
-    return _read_trios(text, file, encoding)
+    data = _read_plain(text, file, encoding)
+    if data is None:
+        data = _read_trios(text, file, encoding)
+    return _duplicates(data, merge_duplicates)

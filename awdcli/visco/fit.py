@@ -147,7 +147,7 @@ def fit_step(shear_rate_1ps, nu_m2ps, temperature_K: float) -> StepFit:
 
 @dataclass(frozen=True)
 class TemperatureFit:
-    """Temperature law fitted across steps (eq. 5.1 or 5.2).
+    """Temperature law fitted across the steps' zero-shear viscosities (eq. 5.1 or 5.2).
 
     Attributes
     ----------
@@ -157,6 +157,10 @@ class TemperatureFit:
         Nominal viscosity at 25 C and standard error [m^2/s].
     loglog_constant_A, loglog_constant_A_se : float or None
         Constant A of eq. 5.1 and standard error [-] (None for the Dow Corning law).
+    dow_corning_slope_K, dow_corning_slope_K_se : float or None
+        Fitted slope B of the Dow Corning law and standard error [K] (None for the log-log
+        law, and for the thesis's fixed slope, whose value ``B(nu0)`` is then reported with
+        a standard error of None).
     r2 : float
         Coefficient of determination of log10(nu_T) over the steps [-] (NaN for fewer
         than three steps).
@@ -177,16 +181,47 @@ class TemperatureFit:
     temperature_K: np.ndarray = field(repr=False)
     nu_m2ps: np.ndarray = field(repr=False)
     residuals_log10: np.ndarray = field(repr=False)
+    dow_corning_slope_K: float | None = None
+    dow_corning_slope_K_se: float | None = None
+    free_slope: bool = True
 
     def nu(self, temperature_K):
         """Zero-shear viscosity of the fitted law [m^2/s] at ``temperature_K`` [K]."""
         if self.law == "log_log":
             return rheology.nu_loglog_array(temperature_K, self.nu0_m2ps, self.loglog_constant_A)
-        return rheology.nu_dow_corning_array(temperature_K, self.nu0_m2ps)
+        slope = self.dow_corning_slope_K if self.free_slope else 0.0
+        return rheology.nu_dow_corning_array(temperature_K, self.nu0_m2ps, slope_K=slope)
 
 
-def fit_temperature_law(temperature_K, nu_m2ps, law: str = "log_log") -> TemperatureFit:
-    """Fit eq. 5.1 (``nu0``, ``A``) or eq. 5.2 (``nu0``) to zero-shear viscosities.
+DOW_CORNING_SLOPES = ("free", "thesis")
+"""Dow Corning slope B: fitted (``free``) or the thesis's ``722.5 + 3.2e-5 nu0`` (eq. 5.2)."""
+
+
+def _log10_nu_t(t, p0, theta_t, law, free_slope, a_fixed, b_fixed):
+    """log10 of the zero-shear viscosity [log10(m^2/s)] at ``t`` [K] (eq. 5.1 / 5.2).
+
+    ``p0`` is log10(nu0 [m^2/s]); ``theta_t`` the fitted temperature constant (A or B) or
+    None when it is held at ``a_fixed`` / ``b_fixed`` (``b_fixed`` 0: the thesis's slope).
+    """
+    if law == "log_log":
+        a = a_fixed if theta_t is None else theta_t
+        # eq. 5.1: log10(nu_T/kcSt) = log10(nu0/kcSt) (T/T0)^-A
+        return LOG10_KCST + (p0 - LOG10_KCST) * (t / rheology.T_NOMINAL_K) ** (-a)
+    if free_slope and theta_t is not None:
+        b = theta_t
+    else:
+        b = float(rheology.dow_corning_slope(10.0**p0, b_fixed if free_slope else 0.0))
+    # eq. 5.2 (normalised at T0): log10(nu_T) = log10(nu0) + B (1/T - 1/T0)
+    return p0 + b * (1.0 / t - 1.0 / rheology.T_NOMINAL_K)
+
+
+LOG10_KCST = math.log10(rheology.KCST_M2PS)
+
+
+def fit_temperature_law(
+    temperature_K, nu_m2ps, law: str = "log_log", dow_corning_slope: str = "free"
+) -> TemperatureFit:
+    """Fit eq. 5.1 (``nu0``, ``A``) or eq. 5.2 (``nu0``, ``B``) to zero-shear viscosities.
 
     Parameters
     ----------
@@ -195,6 +230,9 @@ def fit_temperature_law(temperature_K, nu_m2ps, law: str = "log_log") -> Tempera
     nu_m2ps : array_like
         Zero-shear kinematic viscosities [m^2/s], > 0.
     law : {"log_log", "dow_corning"}
+    dow_corning_slope : {"free", "thesis"}
+        Dow Corning law only: fit the slope B (``log10 nu_T = B/T + C + log10 nu_25``
+        normalised at 25 C), or hold it at the thesis's ``722.5 + 3.2e-5 nu0[cSt]``.
 
     Returns
     -------
@@ -203,23 +241,28 @@ def fit_temperature_law(temperature_K, nu_m2ps, law: str = "log_log") -> Tempera
     Raises
     ------
     ValueError
-        Unknown law; fewer than two distinct temperatures for the log-log constant; a
-        log-log fit whose nu0 is not above 1 kcSt (the law's range, see rheology).
+        Unknown law; fewer than two distinct temperatures for A or B; a log-log fit whose
+        nu0 is not above 1 kcSt (the law's range, see rheology).
     """
     t = np.asarray(temperature_K, dtype=float)
     nu = np.asarray(nu_m2ps, dtype=float)
     if law not in rheology.TEMPERATURE_LAWS:
         raise ValueError(f"unknown temperature law {law!r}")
+    if dow_corning_slope not in DOW_CORNING_SLOPES:
+        raise ValueError(f"unknown Dow Corning slope {dow_corning_slope!r}")
     if np.any(nu <= 0.0):
         raise ValueError("viscosities must be > 0")
     ly = np.log10(nu)
     i_ref = int(np.argmin(np.abs(t - rheology.T_NOMINAL_K)))
+    two_steps = np.unique(np.round(t, 6)).size >= 2
+    free = law == "dow_corning" and dow_corning_slope == "free"
+    b = b_se = None
     if law == "log_log":
-        if np.unique(np.round(t, 6)).size < 2:
+        if not two_steps:
             raise ValueError(
                 "the temperature constant A needs at least two temperature steps, got one"
             )
-        lk = ly - math.log10(rheology.KCST_M2PS)  # log10 of nu in kcSt
+        lk = ly - LOG10_KCST  # log10 of nu in kcSt
         if np.any(lk <= 0.0):
             raise ValueError(
                 "the log-log law (eq. 5.1) needs viscosities above 1 kcSt "
@@ -242,6 +285,26 @@ def fit_temperature_law(temperature_K, nu_m2ps, law: str = "log_log") -> Tempera
         nu0_se = nu0 * LN10 * standard_error(cov, 0)
         a_se = standard_error(cov, 1)
         fitted = rheology.nu_loglog_array(t, nu0, a)
+    elif free:
+        if not two_steps:
+            raise ValueError(
+                "the Dow Corning slope B needs at least two temperature steps, got one "
+                "(or hold it at the thesis's value, --dow-corning-slope thesis)"
+            )
+        x = 1.0 / t - 1.0 / rheology.T_NOMINAL_K
+
+        def resid_b(theta):
+            # eq. 5.2 with its slope free: log10(nu_T) = log10(nu0) + B (1/T - 1/T0)
+            return theta[0] + theta[1] * x - ly
+
+        b0 = float(np.polyfit(x, ly, 1)[0]) if t.size >= 2 else rheology.DOW_CORNING_SLOPE_K
+        sol = optimize.least_squares(resid_b, [ly[i_ref] - b0 * x[i_ref], b0], method="lm")
+        cov = covariance(sol)
+        nu0 = 10.0 ** sol.x[0]
+        nu0_se = nu0 * LN10 * standard_error(cov, 0)
+        b, b_se = float(sol.x[1]), standard_error(cov, 1)
+        a = a_se = None
+        fitted = rheology.nu_dow_corning_array(t, nu0, slope_K=b)
     else:
         def resid_dc(theta):
             # eq. 5.2 (normalised at T0): one parameter, log10 nu0
@@ -252,6 +315,7 @@ def fit_temperature_law(temperature_K, nu_m2ps, law: str = "log_log") -> Tempera
         nu0 = 10.0 ** sol.x[0]
         nu0_se = nu0 * LN10 * standard_error(cov, 0)
         a = a_se = None
+        b = float(rheology.dow_corning_slope(nu0, 0.0))
         fitted = rheology.nu_dow_corning_array(t, nu0)
     res = ly - np.log10(fitted)
     r2 = r_squared(ly, np.log10(fitted)) if t.size >= 3 else float("nan")
@@ -265,6 +329,163 @@ def fit_temperature_law(temperature_K, nu_m2ps, law: str = "log_log") -> Tempera
         temperature_K=t,
         nu_m2ps=nu,
         residuals_log10=res,
+        dow_corning_slope_K=b,
+        dow_corning_slope_K_se=b_se,
+        free_slope=free,
+    )
+
+
+@dataclass(frozen=True)
+class GlobalFit:
+    """One fit of the whole law to every point of every step (eq. 5.4 with 5.1 or 5.2).
+
+    ``log10 nu(gamma, T) = log10 nu_T(T) + m log10(1 + gamma / gc_T)`` with ``nu_T`` from
+    the temperature law, one slope ``m`` and one critical shear rate ``gc`` for all steps
+    (``gc_T = gc nu0 / nu_T`` with the time-temperature shift, else ``gc_T = gc``).  Each
+    point's own temperature is used.  Standard errors from the Jacobian; None for a
+    parameter held fixed.
+
+    Attributes
+    ----------
+    law : str
+    shift_critical_rate : bool
+    nu0_m2ps, nu0_se_m2ps : float
+        Nominal viscosity at 25 C [m^2/s].
+    loglog_constant_A, loglog_constant_A_se : float or None
+        Constant A of eq. 5.1 [-] (log-log law).
+    dow_corning_slope_K, dow_corning_slope_K_se : float or None
+        Slope B of eq. 5.2 [K] (Dow Corning law; the thesis's value when held).
+    shear_rate_crit_1ps, shear_rate_crit_se_1ps : float
+        Critical shear rate at 25 C [1/s].
+    slope_m, slope_m_se : float
+        Slope m [-].
+    r2, rmse_log10 : float
+        Of log10(nu) over all points [-].
+    n_points : int
+    """
+
+    law: str
+    shift_critical_rate: bool
+    nu0_m2ps: float
+    nu0_se_m2ps: float
+    loglog_constant_A: float | None
+    loglog_constant_A_se: float | None
+    dow_corning_slope_K: float | None
+    dow_corning_slope_K_se: float | None
+    shear_rate_crit_1ps: float
+    shear_rate_crit_se_1ps: float
+    slope_m: float
+    slope_m_se: float
+    r2: float
+    rmse_log10: float
+    n_points: int
+
+    def nu_t(self, temperature_K):
+        """Zero-shear viscosity of the fitted law [m^2/s] at ``temperature_K`` [K]."""
+        if self.law == "log_log":
+            return rheology.nu_loglog_array(temperature_K, self.nu0_m2ps, self.loglog_constant_A)
+        return rheology.nu_dow_corning_array(
+            temperature_K, self.nu0_m2ps, slope_K=self.dow_corning_slope_K
+        )
+
+
+def fit_global(
+    points,
+    law: str,
+    start: dict,
+    fit_temperature: bool = True,
+    dow_corning_slope: str = "free",
+    loglog_constant_A: float = 1.37,
+    dow_corning_slope_K: float | None = None,
+    shift_critical_rate: bool = False,
+) -> GlobalFit:
+    """Fit eq. 5.4 with the temperature law to all points at once.
+
+    Parameters
+    ----------
+    points : sequence of (shear_rate_1ps, nu_m2ps, temperature_K)
+        Arrays per step: shear rate [1/s], kinematic viscosity [m^2/s], temperature of each
+        point [K].
+    law : {"log_log", "dow_corning"}
+    start : dict
+        Start values: ``nu0_m2ps``, ``A`` or ``B`` (when fitted), ``gc_1ps``, ``m``.
+    fit_temperature : bool
+        Fit the temperature constant (A, or B with the free Dow Corning slope); else hold it
+        at ``loglog_constant_A`` / ``dow_corning_slope_K`` (None: the thesis's slope).
+    dow_corning_slope : {"free", "thesis"}
+    shift_critical_rate : bool
+
+    Returns
+    -------
+    GlobalFit
+    """
+    g = np.concatenate([np.asarray(p[0], dtype=float) for p in points])
+    ly = np.log10(np.concatenate([np.asarray(p[1], dtype=float) for p in points]))
+    t = np.concatenate([np.asarray(p[2], dtype=float) for p in points])
+    thesis = law == "dow_corning" and dow_corning_slope == "thesis"
+    fit_t = fit_temperature and not thesis
+    b_fixed = 0.0 if (thesis or dow_corning_slope_K is None) else float(dow_corning_slope_K)
+    free_slope = law == "dow_corning" and not thesis
+    lg = np.log10(g)
+    p00 = math.log10(start["nu0_m2ps"])
+    lo, hi, theta0 = [p00 - 3.0], [p00 + 3.0], [p00]
+    if law == "log_log":
+        lo[0] = max(lo[0], LOG10_KCST + 1e-6)
+    if fit_t:
+        tk = start["A"] if law == "log_log" else start["B"]
+        theta0.append(tk)
+        lo.append(0.0 if law == "log_log" else 1.0)
+        hi.append(20.0 if law == "log_log" else 1.0e5)
+    theta0 += [math.log10(start["gc_1ps"]), start["m"]]
+    lo += [lg.min() - 4.0, -0.999]
+    hi += [lg.max() + 4.0, 0.0]
+    lo, hi = np.array(lo), np.array(hi)
+    theta0 = np.clip(np.array(theta0, dtype=float), lo + 1e-9, hi - 1e-9)
+
+    def model(theta):
+        p0 = theta[0]
+        tk = theta[1] if fit_t else None
+        lgc, m = theta[-2], theta[-1]
+        lnu_t = _log10_nu_t(t, p0, tk, law, free_slope, loglog_constant_A, b_fixed)
+        # time-temperature shift: gc_T = gc nu0 / nu_T
+        lgc_t = lgc + (p0 - lnu_t) if shift_critical_rate else lgc
+        # eq. 5.4 in log10 form
+        return lnu_t + m * np.log10(1.0 + g / 10.0**lgc_t)
+
+    x_scale = np.array([1.0] + ([0.1 if law == "log_log" else 100.0] if fit_t else []) + [1.0, 0.1])
+    sol = optimize.least_squares(
+        lambda th: model(th) - ly, theta0, bounds=(lo, hi), method="trf", x_scale=x_scale
+    )
+    cov = covariance(sol)
+    p0 = sol.x[0]
+    nu0 = 10.0**p0
+    k = 1 if fit_t else 0
+    a = a_se = b = b_se = None
+    if law == "log_log":
+        a = float(sol.x[1]) if fit_t else float(loglog_constant_A)
+        a_se = standard_error(cov, 1) if fit_t else None
+    elif fit_t:
+        b, b_se = float(sol.x[1]), standard_error(cov, 1)
+    else:
+        b = float(rheology.dow_corning_slope(nu0, b_fixed))
+    gc = 10.0 ** sol.x[1 + k]
+    res = -sol.fun
+    return GlobalFit(
+        law=law,
+        shift_critical_rate=bool(shift_critical_rate),
+        nu0_m2ps=float(nu0),
+        nu0_se_m2ps=float(nu0 * LN10 * standard_error(cov, 0)),
+        loglog_constant_A=a,
+        loglog_constant_A_se=a_se,
+        dow_corning_slope_K=b,
+        dow_corning_slope_K_se=b_se,
+        shear_rate_crit_1ps=float(gc),
+        shear_rate_crit_se_1ps=float(gc * LN10 * standard_error(cov, 1 + k)),
+        slope_m=float(sol.x[2 + k]),
+        slope_m_se=standard_error(cov, 2 + k),
+        r2=r_squared(ly, ly - res),
+        rmse_log10=float(np.sqrt(np.mean(res**2))),
+        n_points=int(g.size),
     )
 
 
@@ -275,27 +496,44 @@ class RheologyFit:
     Attributes
     ----------
     steps : list of StepFit
-        One per temperature step, by rising temperature.
+        One per temperature step, by rising temperature (each fitted on its own).
     temperature : TemperatureFit or None
-        The temperature law across steps (None when not asked for).
+        The temperature law across the steps' zero-shear viscosities (None when not asked
+        for, or with one step).
+    global_fit : GlobalFit
+        One fit of the whole law to every point; the fluid takes its values.
     reference_step : int
-        Index of the step nearest 25 C, whose critical shear rate and slope the fluid takes.
+        Index of the step nearest 25 C.
     nu0_m2ps : float
-        Nominal viscosity at 25 C [m^2/s] (from the temperature law, or the reference step
-        carried to 25 C by the given law when the law is not fitted).
+        Nominal viscosity at 25 C [m^2/s] (global fit).
     shear_rate_crit_1ps : float
-        Critical shear rate at 25 C [1/s] (the reference step's, shifted to 25 C when
-        ``shift_critical_rate``).
+        Critical shear rate at 25 C [1/s] (global fit).
     slope_m : float
-        Slope m of the reference step [-].
+        Slope m [-] (global fit).
+    other_shift : GlobalFit
+        The same global fit with the other choice of the time-temperature shift of the
+        critical rate, to tell which model the data support.
     """
 
     steps: list
     temperature: TemperatureFit | None
+    global_fit: GlobalFit
     reference_step: int
     nu0_m2ps: float
     shear_rate_crit_1ps: float
     slope_m: float
+    other_shift: GlobalFit | None = None
+
+    def better_shift(self, margin: float = 0.9) -> bool | None:
+        """The shift choice the data clearly support, when it is not the one fitted.
+
+        Returns the other choice (True: shifted) when its rmse of log10(nu) is below
+        ``margin`` times the fitted one's, else None.
+        """
+        o = self.other_shift
+        if o is not None and o.rmse_log10 < margin * self.global_fit.rmse_log10:
+            return o.shift_critical_rate
+        return None
 
 
 def fit_rheometer(
@@ -305,24 +543,31 @@ def fit_rheometer(
     fit_temperature: bool = True,
     loglog_constant_A: float = 1.37,
     shift_critical_rate: bool = False,
+    dow_corning_slope: str = "free",
+    dow_corning_slope_K: float | None = None,
 ) -> RheologyFit:
-    """Fit every step (eq. 5.4) and the temperature law across steps (eq. 5.1/5.2).
+    """Fit every step (eq. 5.4), the temperature law across steps and the whole law at once.
 
     Parameters
     ----------
     step_temperature_K : array_like
         Temperature of each step [K].
-    steps : sequence of (shear_rate_1ps, nu_m2ps)
-        Measured shear rates [1/s] and kinematic viscosities [m^2/s] of each step.
+    steps : sequence of (shear_rate_1ps, nu_m2ps) or (shear_rate_1ps, nu_m2ps, temperature_K)
+        Measured shear rates [1/s], kinematic viscosities [m^2/s] and, optionally, each
+        point's temperature [K] (else the step temperature).
     law : {"log_log", "dow_corning"}
         Temperature law.
     fit_temperature : bool
-        Fit the law across steps; when False the given ``loglog_constant_A`` (log-log law)
-        or the Dow Corning law carries the reference step to 25 C.
+        Fit the temperature constant; when False, ``loglog_constant_A`` (log-log law) or
+        ``dow_corning_slope_K`` (Dow Corning law; None: the thesis's slope) is held.
     loglog_constant_A : float
-        A [-] used when ``fit_temperature`` is False and ``law`` is ``"log_log"``.
+        A [-] held when ``fit_temperature`` is False and ``law`` is ``"log_log"``.
     shift_critical_rate : bool
         Whether the fluid's critical shear rate follows time-temperature superposition.
+    dow_corning_slope : {"free", "thesis"}
+        Dow Corning law: fit its slope B, or hold the thesis's ``722.5 + 3.2e-5 nu0``.
+    dow_corning_slope_K : float or None
+        B [K] held when ``fit_temperature`` is False (None: the thesis's slope).
 
     Returns
     -------
@@ -337,19 +582,23 @@ def fit_rheometer(
     if temps.size == 0:
         raise ValueError("no temperature steps")
     order = np.argsort(temps)
-    fits = []
+    fits, points = [], []
     for i in order:
+        g, nu = steps[i][0], steps[i][1]
+        t_pts = steps[i][2] if len(steps[i]) > 2 else np.full(np.size(g), temps[i])
         try:
-            fits.append(fit_step(steps[i][0], steps[i][1], temps[i]))
+            fits.append(fit_step(g, nu, temps[i]))
         except ValueError as exc:
             raise ValueError(f"step at {temps[i] - 273.15:.1f} C: {exc}") from None
+        points.append((g, nu, t_pts))
     t_sorted = temps[order]
     nu_t = np.array([f.nu_m2ps for f in fits])
     i_ref = int(np.argmin(np.abs(t_sorted - rheology.T_NOMINAL_K)))
     ref = fits[i_ref]
     tfit = None
+    free_b = law == "dow_corning" and dow_corning_slope == "free"
     if fit_temperature:
-        tfit = fit_temperature_law(t_sorted, nu_t, law)
+        tfit = fit_temperature_law(t_sorted, nu_t, law, dow_corning_slope)
         nu0 = tfit.nu0_m2ps
     elif law == "log_log":
         # invert eq. 5.1 for nu0 from the reference step
@@ -358,21 +607,42 @@ def fit_rheometer(
             lk * (ref.temperature_K / rheology.T_NOMINAL_K) ** loglog_constant_A
         )
     else:
-        # invert eq. 5.2; its slope depends weakly on nu0, so a few fixed-point passes
+        # invert eq. 5.2; the thesis's slope depends weakly on nu0: fixed-point passes
+        b_held = dow_corning_slope_K if (free_b and dow_corning_slope_K) else 0.0
         nu0 = ref.nu_m2ps
         for _ in range(6):
-            nu0 = ref.nu_m2ps * nu0 / float(rheology.nu_dow_corning_array(ref.temperature_K, nu0))
+            nu0 = ref.nu_m2ps * nu0 / float(
+                rheology.nu_dow_corning_array(ref.temperature_K, nu0, slope_K=b_held)
+            )
     gc = ref.shear_rate_crit_1ps
     if shift_critical_rate:
         # gc_T = gc0 nu0 / nu_T  ->  gc0 = gc_T nu_T / nu0
         gc = gc * ref.nu_m2ps / nu0
+    start = {"nu0_m2ps": nu0, "gc_1ps": gc, "m": ref.slope_m}
+    if tfit is not None:
+        start["A"] = tfit.loglog_constant_A
+        start["B"] = tfit.dow_corning_slope_K
+    def run(shift):
+        st = dict(start)
+        if shift != shift_critical_rate:  # start gc carried the other way
+            st["gc_1ps"] = ref.shear_rate_crit_1ps * (ref.nu_m2ps / nu0 if shift else 1.0)
+        return fit_global(
+            points, law, st, fit_temperature=fit_temperature,
+            dow_corning_slope=dow_corning_slope, loglog_constant_A=loglog_constant_A,
+            dow_corning_slope_K=dow_corning_slope_K, shift_critical_rate=shift,
+        )
+
+    glob = run(shift_critical_rate)
+    other = run(not shift_critical_rate)
     return RheologyFit(
         steps=fits,
         temperature=tfit,
+        global_fit=glob,
         reference_step=i_ref,
-        nu0_m2ps=float(nu0),
-        shear_rate_crit_1ps=float(gc),
-        slope_m=float(ref.slope_m),
+        nu0_m2ps=glob.nu0_m2ps,
+        shear_rate_crit_1ps=glob.shear_rate_crit_1ps,
+        slope_m=glob.slope_m,
+        other_shift=other,
     )
 
 
@@ -404,9 +674,29 @@ def report(result: RheologyFit) -> dict:
             "nominal_viscosity_se_m2_per_s": finite_or_none(t.nu0_se_m2ps),
             "temperature_constant_A": finite_or_none(t.loglog_constant_A),
             "temperature_constant_A_se": finite_or_none(t.loglog_constant_A_se),
+            "dow_corning_slope_K": finite_or_none(t.dow_corning_slope_K),
+            "dow_corning_slope_K_se": finite_or_none(t.dow_corning_slope_K_se),
             "r2": finite_or_none(t.r2),
             "residuals_log10": [finite_or_none(r) for r in t.residuals_log10],
         }
+    gf = result.global_fit
+    out["global_fit"] = {
+        "law": gf.law,
+        "shift_critical_rate": gf.shift_critical_rate,
+        "n_points": gf.n_points,
+        "nominal_viscosity_m2_per_s": finite_or_none(gf.nu0_m2ps),
+        "nominal_viscosity_se_m2_per_s": finite_or_none(gf.nu0_se_m2ps),
+        "temperature_constant_A": finite_or_none(gf.loglog_constant_A),
+        "temperature_constant_A_se": finite_or_none(gf.loglog_constant_A_se),
+        "dow_corning_slope_K": finite_or_none(gf.dow_corning_slope_K),
+        "dow_corning_slope_K_se": finite_or_none(gf.dow_corning_slope_K_se),
+        "critical_shear_rate_per_s": finite_or_none(gf.shear_rate_crit_1ps),
+        "critical_shear_rate_se_per_s": finite_or_none(gf.shear_rate_crit_se_1ps),
+        "slope_m": finite_or_none(gf.slope_m),
+        "slope_m_se": finite_or_none(gf.slope_m_se),
+        "r2": finite_or_none(gf.r2),
+        "rmse_log10": finite_or_none(gf.rmse_log10),
+    }
     out["nominal_viscosity_m2_per_s"] = result.nu0_m2ps
     out["critical_shear_rate_per_s"] = result.shear_rate_crit_1ps
     out["slope_m"] = result.slope_m
@@ -418,9 +708,10 @@ def fluid_config(
 ):
     """A :class:`~awdcli.config.schemas.fluid.FluidConfig` from a fit.
 
-    The fitted nominal viscosity, critical shear rate, slope m and (when fitted) the
-    constant A replace those of ``base``; density, thermal expansion, bulk modulus,
-    conductivity and specific heat are the base fluid's.
+    The globally fitted nominal viscosity, critical shear rate, slope m and (when fitted)
+    the constant A or the Dow Corning slope B replace those of ``base``; density, thermal
+    expansion, bulk modulus, conductivity and specific heat are the base fluid's (pass a
+    ``base`` with the measured density to change them).
 
     Parameters
     ----------
@@ -443,9 +734,13 @@ def fluid_config(
     """
     from awdcli.config.schemas.fluid import FluidConfig
 
-    a = base.temperature_constant_A
-    if result.temperature is not None and result.temperature.loglog_constant_A is not None:
-        a = result.temperature.loglog_constant_A
+    gf = result.global_fit
+    a = base.temperature_constant_A if gf.loglog_constant_A is None else gf.loglog_constant_A
+    b = None
+    if law == "dow_corning" and gf.dow_corning_slope_K_se is not None:
+        b = gf.dow_corning_slope_K  # fitted: the fluid keeps its own slope
+    elif law == "dow_corning":
+        b = base.dow_corning_slope_K if base.temperature_law == "dow_corning" else None
     values = base.model_dump(include=set(FluidConfig.model_fields))
     values.update(
         name=name,
@@ -456,6 +751,7 @@ def fluid_config(
         reference_temperature_C=rheology.T_NOMINAL_K - 273.15,
         temperature_constant_A=a,
         temperature_law=law,
+        dow_corning_slope_K=b,
         notes=list(notes or []),
     )
     return FluidConfig(**values)

@@ -40,6 +40,10 @@ Zero-shear ("nominal") kinematic viscosity at temperature T, from the nominal vi
   (the commonly published form has the constant slope 763.1 K; the ratio
   nu(150 C)/nu(25 C) is 0.19 here and 0.175 with 763.1 K, at 80 kcSt).
 
+  A fluid may instead declare its own slope ``B`` (``dow_corning_slope_K``, fitted from
+  rheometer data by ``awdcli fit-rheology``): ``log10(nu_T) = log10(nu0) + B (1/T - 1/T0)``.
+  ``dow_corning_slope_K = 0`` in :class:`FluidParams` means the thesis's slope above.
+
 Shear-rate dependence (Tung and Linden 1985), eq. 5.3/5.4, with slope ``m < 0``
 (pseudo-plastic) and critical shear rate ``gc``.  Reading (the OCR of eq. 5.3/5.4 is
 broken): ``mu/mu_T = (1 + gamma/gc)^m``, the form whose log-log asymptotes meet at ``gc``
@@ -131,6 +135,9 @@ class FluidParams(NamedTuple):
         Thermal conductivity [W/(m K)].
     specific_heat_JpkgK : float
         Specific heat [J/(kg K)].
+    dow_corning_slope_K : float
+        Slope B of the Dow Corning law [K]; 0 selects the thesis's viscosity-dependent
+        slope ``722.5 + 3.2e-5 nu0[cSt]`` (eq. 5.2).
     """
 
     nu0_m2ps: float
@@ -145,6 +152,7 @@ class FluidParams(NamedTuple):
     bulk_modulus_Pa: float
     conductivity_WpmK: float
     specific_heat_JpkgK: float
+    dow_corning_slope_K: float
 
 
 def make_fluid(
@@ -160,6 +168,7 @@ def make_fluid(
     bulk_modulus_Pa: float = 6.25e8,
     conductivity_WpmK: float = 0.145,
     specific_heat_JpkgK: float = 1444.0,
+    dow_corning_slope_K: float | None = None,
 ) -> FluidParams:
     """Build a checked :class:`FluidParams` (defaults: LSD II fluid of appendix A.2).
 
@@ -181,6 +190,8 @@ def make_fluid(
         Constant A of eq. 5.1 [-], >= 0.
     shift_critical_rate : bool
         Time-temperature shift of the critical shear rate.
+    dow_corning_slope_K : float or None
+        Own slope B of the Dow Corning law [K], > 0; None: the thesis's slope (eq. 5.2).
 
     Returns
     -------
@@ -209,9 +220,11 @@ def make_fluid(
         ("bulk_modulus_Pa", bulk_modulus_Pa, bulk_modulus_Pa > 0.0, "must be > 0"),
         ("conductivity_WpmK", conductivity_WpmK, conductivity_WpmK > 0.0, "must be > 0"),
         ("specific_heat_JpkgK", specific_heat_JpkgK, specific_heat_JpkgK > 0.0, "must be > 0"),
+        ("dow_corning_slope_K", dow_corning_slope_K,
+         dow_corning_slope_K is None or dow_corning_slope_K > 0.0, "must be > 0"),
     )
     for name, value, ok, problem in checks:
-        if not (math.isfinite(float(value)) and ok):
+        if not (ok and (value is None or math.isfinite(float(value)))):
             raise ValueError(f"{name}: {problem}, got {value!r}")
     if temperature_law not in (LAW_LOGLOG, LAW_DOW_CORNING):
         raise ValueError(f"temperature_law: unknown law index {temperature_law!r}")
@@ -233,6 +246,7 @@ def make_fluid(
         float(bulk_modulus_Pa),
         float(conductivity_WpmK),
         float(specific_heat_JpkgK),
+        0.0 if dow_corning_slope_K is None else float(dow_corning_slope_K),
     )
 
 
@@ -268,6 +282,7 @@ def from_config(fluid, shift_critical_rate: bool = False) -> FluidParams:
         bulk_modulus_Pa=fluid.bulk_modulus_Pa,
         conductivity_WpmK=fluid.thermal_conductivity_W_per_mK,
         specific_heat_JpkgK=fluid.specific_heat_J_per_kgK,
+        dow_corning_slope_K=fluid.dow_corning_slope_K,
     )
 
 
@@ -295,22 +310,34 @@ def nu_loglog(temp_K, nu0_m2ps, loglog_constant_A, ref_temp_K):
 
 
 @numba.njit(cache=True)
-def nu_dow_corning(temp_K, nu0_m2ps, ref_temp_K):
+def dow_corning_slope(nu0_m2ps, slope_K):
+    """Slope B of the Dow Corning law [K]: ``slope_K`` if > 0, else the thesis's.
+
+    eq. 5.2: ``B = 722.5 + 3.2e-5 nu0`` with ``nu0`` [cSt].
+    """
+    if slope_K > 0.0:
+        return slope_K
+    return DOW_CORNING_SLOPE_K + DOW_CORNING_SLOPE_PER_CST_K * (nu0_m2ps / CST_M2PS)
+
+
+@numba.njit(cache=True)
+def nu_dow_corning(temp_K, nu0_m2ps, ref_temp_K, slope_K):
     """Zero-shear kinematic viscosity by the Dow Corning law, normalised at T0 [m^2/s].
 
     Works on a float or a float array ``temp_K`` [K]; ``nu0_m2ps`` is the nominal
-    viscosity at ``ref_temp_K`` [K].
+    viscosity at ``ref_temp_K`` [K]; ``slope_K`` the fluid's own slope B [K], or 0 for the
+    thesis's (see :func:`dow_corning_slope`).
     """
-    slope_K = DOW_CORNING_SLOPE_K + DOW_CORNING_SLOPE_PER_CST_K * (nu0_m2ps / CST_M2PS)
+    b_K = dow_corning_slope(nu0_m2ps, slope_K)
     # eq. 5.2 (normalised so that nu(T0) = nu0): log(nu_T) = log(nu0) + B (1/T - 1/T0)
-    return nu0_m2ps * 10.0 ** (slope_K * (1.0 / temp_K - 1.0 / ref_temp_K))
+    return nu0_m2ps * 10.0 ** (b_K * (1.0 / temp_K - 1.0 / ref_temp_K))
 
 
 @numba.njit(cache=True)
 def nu_zero_shear(temp_K, p):
     """Zero-shear kinematic viscosity at a temperature, by the fluid's law [m^2/s]."""
     if p.temperature_law == LAW_DOW_CORNING:
-        return nu_dow_corning(temp_K, p.nu0_m2ps, p.ref_temp_K)
+        return nu_dow_corning(temp_K, p.nu0_m2ps, p.ref_temp_K, p.dow_corning_slope_K)
     return nu_loglog(temp_K, p.nu0_m2ps, p.loglog_constant_A, p.ref_temp_K)
 
 
@@ -470,6 +497,13 @@ def nu_loglog_array(
     return nu_loglog(np.asarray(temp_K, dtype=np.float64), nu0_m2ps, loglog_constant_A, ref_temp_K)
 
 
-def nu_dow_corning_array(temp_K, nu0_m2ps: float, ref_temp_K: float = T_NOMINAL_K):
-    """:func:`nu_dow_corning` (eq. 5.2, at T0) on array_like ``temp_K`` [K] -> [m^2/s]."""
-    return nu_dow_corning(np.asarray(temp_K, dtype=np.float64), nu0_m2ps, ref_temp_K)
+def nu_dow_corning_array(
+    temp_K, nu0_m2ps: float, ref_temp_K: float = T_NOMINAL_K, slope_K: float = 0.0
+):
+    """:func:`nu_dow_corning` (eq. 5.2, at T0) on array_like ``temp_K`` [K] -> [m^2/s].
+
+    ``slope_K`` [K]: the fluid's own slope B, 0 for the thesis's.
+    """
+    return nu_dow_corning(
+        np.asarray(temp_K, dtype=np.float64), nu0_m2ps, ref_temp_K, float(slope_K)
+    )

@@ -40,6 +40,13 @@ class FluidConfig(Model):
     temperature_law: Literal["log_log", "dow_corning"] = Field(
         "log_log", description="viscosity-temperature law: eq. 5.1 (log_log) or eq. 5.2 (dow_corning)"
     )
+    dow_corning_slope_K: Optional[Positive] = Field(
+        None,
+        description=(
+            "own slope B of the Dow Corning law, log10 nu_T = log10 nu_0 + B (1/T - 1/T_0) [K] "
+            "(dow_corning only); unset: the thesis's 722.5 + 3.2e-5 nu_0[cSt] (eq. 5.2)"
+        ),
+    )
     thermal_expansion_per_K: Positive = Field(description="volumetric thermal expansion coefficient beta [1/K]")
     bulk_modulus_Pa: Positive = Field(description="bulk modulus [Pa]")
     thermal_conductivity_W_per_mK: Positive = Field(description="thermal conductivity [W/(m K)]")
@@ -54,6 +61,11 @@ class FluidConfig(Model):
                 raise ValueError(
                     "temperature_law: the log-log law (eq. 5.1, viscosity in kcSt) needs "
                     "nominal_viscosity_m2_per_s > 1e-3 (1 kcSt); use dow_corning"
+                )
+            if self.dow_corning_slope_K is not None:
+                raise ValueError(
+                    "dow_corning_slope_K: only used by temperature_law dow_corning "
+                    "(this fluid uses log_log)"
                 )
         return self
 

@@ -2,7 +2,9 @@
 
 Every file awdcli writes goes through these functions: the content is written to a temporary
 file in the same folder and renamed over the target, so an interrupted run never leaves a
-truncated file that looks complete.
+truncated file that looks complete.  The file gets the permissions of a plainly created file
+(``0666`` less the process umask), so colleagues sharing a library or a run directory can
+read it, as they could any other file the user writes.
 """
 
 from __future__ import annotations
@@ -15,13 +17,35 @@ from pathlib import Path
 from typing import Any, Iterator
 
 
+def _umask() -> int:
+    """The process umask (read without changing it where the system allows)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)  # elsewhere: read by setting and restoring
+    os.umask(mask)
+    return mask
+
+
+def file_mode() -> int:
+    """The permission bits of a newly created file: ``0o666`` less the umask."""
+    return 0o666 & ~_umask()
+
+
 @contextmanager
 def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     """Yield a temporary path next to ``path``; rename it onto ``path`` on success."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
-    os.close(fd)
+    try:
+        os.fchmod(fd, file_mode())  # mkstemp creates 0600; a result file is shared like any other
+    finally:
+        os.close(fd)
     tmp_path = Path(tmp)
     try:
         yield tmp_path

@@ -86,9 +86,12 @@ for _name in COMMAND_MODULES:
 
 
 def main() -> None:
-    """Console-script entry point."""
+    """Console-script entry point (progress and results survive a closed output pipe)."""
+    from awdcli.cli.streams import pipe_safe_stdio
+
     try:
-        app(prog_name="awdcli")
+        with pipe_safe_stdio():
+            app(prog_name="awdcli")
     except SystemExit:
         raise
     except KeyboardInterrupt:  # pragma: no cover - interactive

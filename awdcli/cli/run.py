@@ -45,6 +45,7 @@ def register(app: typer.Typer) -> None:
         jobs: Optional[int] = typer.Option(None, "--jobs", "-j", help="Parallel worker processes [default: cores]."),
         executor: str = typer.Option("local", "--executor", help="local (processes) or dask."),
         scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address (with --executor dask)."),
+        worker_timeout: float = typer.Option(60.0, "--worker-timeout", help="With --executor dask: seconds without any worker before the waiting cases fail (exit 1)."),
         force: bool = typer.Option(False, "--force", help="Recompute every case, ignoring the cache."),
         fmt: str = typer.Option("text", "--format", help="text, or json (the summary on stdout)."),
         output_format: Optional[str] = typer.Option(None, "--timeseries-format", help="parquet or csv (default: the study's output.format)."),
@@ -68,7 +69,7 @@ def register(app: typer.Typer) -> None:
         load_runner(runner)  # fail early on a bad --runner
         prepared = prepare_study_file(study, runner=runner, output_format=output_format)
         out_dir = out or _default_out(study)
-        ex = make_executor(executor, jobs, scheduler)
+        ex = make_executor(executor, jobs, scheduler, worker_timeout)
         res = run_study(prepared, out_dir, ex, force=force, progress=not quiet, figures=not no_figures)
         counts = {"cases": len(res.summary), "ok": int((res.summary["status"] == "ok").sum()),
                   "failed": res.failed, "computed": res.computed, "cached": res.cached}

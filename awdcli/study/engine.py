@@ -130,10 +130,32 @@ def run_study(
         Render the figures.
     """
     run = RunDir(out)
-    run.root.mkdir(parents=True, exist_ok=True)
+    with run.lock():
+        return _run_locked(study, run, executor, force, progress, figures)
+
+
+def _same_study(old: Optional[dict], new: dict) -> bool:
+    """True when two resolved study documents describe the same study (creation time aside)."""
+    if not isinstance(old, dict):
+        return False
+    strip = lambda d: {k: v for k, v in d.items() if k != "created_utc"}  # noqa: E731
+    return canonical(strip(old)) == canonical(strip(new))
+
+
+def _previous_resolved(run: RunDir) -> Optional[dict]:
+    try:
+        return yaml.safe_load((run.root / RESOLVED).read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return None
+
+
+def _run_locked(study: PreparedStudy, run: RunDir, executor, force: bool, progress: bool,
+                figures: bool) -> StudyRun:
     run.remove_partial_files()
-    write_text(run.root / RESOLVED, yaml.safe_dump(resolved_document(study), sort_keys=False,
-                                                   allow_unicode=True))
+    text = yaml.safe_dump(resolved_document(study), sort_keys=False, allow_unicode=True)
+    if not _same_study(_previous_resolved(run), yaml.safe_load(text)):
+        run.remove_aggregates()  # tables and charts of another study: stale from now on
+    write_text(run.root / RESOLVED, text)
     outcomes: dict[str, CaseOutcome] = {}
     todo: list[CaseTask] = []
     by_id = {c.case_id: c for c in study.cases}

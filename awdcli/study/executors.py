@@ -2,13 +2,19 @@
 
 Each executor yields :class:`~awdcli.study.runner.CaseOutcome` objects as cases finish (in
 completion order).  A worker that dies takes only its own case down: that case is reported as
-failed and the others go on.
+failed and the others go on.  Local workers end with the process that started them (even when
+it is killed with SIGKILL); a Dask run whose cluster has had no worker for
+``lost_worker_timeout_s`` fails the cases still waiting, with that reason.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
+import sys
+import threading
+import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Iterable, Iterator, Sequence
@@ -27,6 +33,39 @@ def default_jobs() -> int:
 
 def _lost(task: CaseTask, why: str) -> CaseOutcome:
     return CaseOutcome(task.case_id, task.case_hash, f"failed: {why}")
+
+
+def _parent_watch(parent_pid: int, poll_s: float = 1.0) -> None:
+    """Initializer of every worker process: end the worker when ``parent_pid`` ends.
+
+    On Linux the kernel delivers SIGKILL to the worker the moment its parent dies
+    (``PR_SET_PDEATHSIG``; this works while compiled code holds the interpreter lock);
+    elsewhere, and as a second line, a daemon thread polls the parent's PID.
+    """
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+        except (OSError, AttributeError):  # pragma: no cover - no libc prctl
+            pass
+    if os.getppid() != parent_pid:  # the parent died before the watch was in place
+        os._exit(1)
+
+    def watch() -> None:
+        while True:
+            time.sleep(poll_s)
+            if os.getppid() != parent_pid:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="awdcli-parent-watch", daemon=True).start()
+
+
+def _pool(ctx, workers: int) -> ProcessPoolExecutor:
+    """A process pool whose workers end with this process."""
+    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_parent_watch,
+                               initargs=(os.getpid(),))
 
 
 class SerialExecutor:
@@ -54,7 +93,7 @@ class ProcessExecutor:
         if not tasks:
             return
         ctx = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(max_workers=min(self.slots, len(tasks)), mp_context=ctx)
+        pool = _pool(ctx, min(self.slots, len(tasks)))
         pending: dict[Future, CaseTask] = {}
         queue = list(tasks)
         broken = False
@@ -111,7 +150,7 @@ def _terminate(pool: ProcessPoolExecutor) -> None:
 
 def _isolated(task: CaseTask, ctx) -> CaseOutcome:
     """Run one case in its own worker process; a dying worker fails only this case."""
-    with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
+    with _pool(ctx, 1) as pool:
         try:
             return pool.submit(execute_case, task).result()
         except BrokenProcessPool:
@@ -124,12 +163,14 @@ class DaskExecutor:
     """Runs the cases on a Dask distributed cluster (``pip install awdcli[dask]``).
 
     ``address`` is the scheduler address (``tcp://host:8786``).  The workers need awdcli (and
-    the runner's module) importable.
+    the runner's module) importable.  When the cluster has no worker for
+    ``lost_worker_timeout_s`` seconds (every worker killed or gone), the cases not finished by
+    then fail with that reason instead of waiting for ever.
     """
 
     name = "dask"
 
-    def __init__(self, address: str):
+    def __init__(self, address: str, lost_worker_timeout_s: float = 60.0, poll_s: float = 0.5):
         try:
             from distributed import Client
         except ImportError:
@@ -137,6 +178,9 @@ class DaskExecutor:
                              "<command line>", "--executor") from None
         if not address:
             raise InputError("--executor dask needs --scheduler ADDRESS", "<command line>", "--scheduler")
+        if not lost_worker_timeout_s > 0:
+            raise InputError(f"must be > 0, got {lost_worker_timeout_s}", "<command line>",
+                             "--worker-timeout")
         try:
             self.client = Client(address, timeout="10s", set_as_default=False)
         except (OSError, TimeoutError) as exc:
@@ -144,31 +188,61 @@ class DaskExecutor:
                              "<command line>", "--scheduler") from None
         threads = self.client.nthreads()
         self.slots = max(sum(threads.values()), 1)
+        self.lost_worker_timeout_s = float(lost_worker_timeout_s)
+        self.poll_s = float(poll_s)
+
+    def _workers(self) -> int:
+        try:
+            return len(self.client.nthreads())
+        except Exception:  # scheduler unreachable: as good as no worker
+            return 0
 
     def run(self, tasks: Sequence[CaseTask]) -> Iterator[CaseOutcome]:
-        from distributed import as_completed
+        from distributed import wait as dask_wait
 
         futures = {}
         try:
             for t in tasks:
                 f = self.client.submit(execute_case, t, pure=False, key=f"awdcli-case-{t.case_id}-{t.case_hash[:12]}")
                 futures[f] = t
-            for fut in as_completed(list(futures), loop=self.client.loop):
-                task = futures.pop(fut)
+            no_worker_since: float | None = None
+            while futures:
                 try:
-                    yield fut.result()
-                except Exception as exc:  # worker lost, or result not transferable
-                    yield _lost(task, f"dask worker failed: {type(exc).__name__}: {exc}")
+                    with self.client.as_current():
+                        done = dask_wait(list(futures), timeout=self.poll_s, return_when="FIRST_COMPLETED").done
+                except TimeoutError:
+                    done = set()
+                for fut in done:
+                    task = futures.pop(fut)
+                    try:
+                        yield fut.result()
+                    except Exception as exc:  # worker lost, or result not transferable
+                        yield _lost(task, f"dask worker failed: {type(exc).__name__}: {exc}")
+                if not futures:
+                    break
+                if self._workers():
+                    no_worker_since = None
+                    continue
+                now = time.monotonic()
+                no_worker_since = now if no_worker_since is None else no_worker_since
+                if now - no_worker_since >= self.lost_worker_timeout_s:
+                    why = (f"lost: the Dask cluster had no worker for {self.lost_worker_timeout_s:g} s "
+                           "(workers killed or gone)")
+                    for task in list(futures.values()):
+                        yield _lost(task, why)
+                    return  # the finally block cancels the futures
         finally:
             for f in futures:
                 f.cancel()
             self.client.close()
 
 
-def make_executor(kind: str, jobs: int | None, scheduler: str | None):
-    """An executor for ``--executor`` (``local`` or ``dask``) and ``--jobs``."""
+def make_executor(kind: str, jobs: int | None, scheduler: str | None,
+                  worker_timeout_s: float = 60.0):
+    """An executor for ``--executor`` (``local`` or ``dask``), ``--jobs`` and
+    ``--worker-timeout`` (seconds without any Dask worker before the waiting cases fail)."""
     if kind == "dask":
-        return DaskExecutor(scheduler or "")
+        return DaskExecutor(scheduler or "", lost_worker_timeout_s=worker_timeout_s)
     if kind != "local":
         raise InputError(f"unknown executor {kind!r} (use local or dask)", "<command line>", "--executor")
     jobs = default_jobs() if jobs is None else jobs

@@ -18,6 +18,7 @@ from awdcli.metrics.handling import handling_curve, limit_index, neutral_steer_d
 from awdcli.metrics.series import MissingChannel
 from awdcli.metrics.traction import traction_curves
 from awdcli.outputs import save_figure
+from awdcli.study.store import FIGURE_SUFFIXES
 
 _UNITS = [
     ("_deg_per_g", "deg/g"), ("_mps2_per_deg", "(m/s²)/deg"), ("_1ps", "1/s"), ("_degps", "deg/s"),
@@ -324,7 +325,7 @@ def render_all(run, summary: pd.DataFrame, ratings: pd.DataFrame, rating_specs: 
         except Exception as exc:  # a figure must not lose the results already written
             errors.append(f"figure {spec.get('type')}: {type(exc).__name__}: {exc}")
     keep = {p.resolve() for p in written}
-    for old in run.figures.glob("*.png"):
+    for old in [p for p in run.figures.iterdir() if p.suffix in FIGURE_SUFFIXES]:
         if old.resolve() not in keep:
             old.unlink()  # a figure of an earlier run of this directory, no longer valid
     return written, errors

@@ -31,6 +31,9 @@ def read_summary(run_dir: str | Path) -> pd.DataFrame:
                 return pd.read_parquet(p) if p.suffix == ".parquet" else pd.read_csv(p)
             except Exception as exc:  # unreadable table
                 raise InputError(f"cannot read the summary: {exc}", file=p) from None
+    if (root / RESOLVED).exists():
+        raise InputError("the run has no summary yet: it was interrupted or is still running "
+                         "(run the study again to complete it)", file=root)
     raise InputError("not a run directory (no summary.parquet or summary.csv)", file=root)
 
 
@@ -70,6 +73,11 @@ def rerender(run_dir: str | Path) -> Report:
     doc = read_resolved(run_dir)
     summary = read_summary(run_dir)
     run = RunDir(run_dir)
+    with run.lock():
+        return _rerender_locked(run, doc, summary)
+
+
+def _rerender_locked(run: RunDir, doc: dict[str, Any], summary: pd.DataFrame) -> Report:
     ratings_spec = doc.get("ratings") or []
     ratings = ratings_table(summary, ratings_spec)
     write_table(ratings, run.root / "ratings.csv")

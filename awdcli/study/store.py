@@ -8,6 +8,18 @@ Layout of ``DIR``::
     figures/                     charts
     cases/<case-id>/timeseries.parquet (or .csv)
     cases/<case-id>/result.json  status, metrics, hash, wall time (written last)
+    .awdcli.lock                 write lock: PID, host and start of the command writing
+                                 the directory (empty when none does)
+
+One command at a time writes a run directory: :meth:`RunDir.lock` takes an exclusive lock
+(``flock`` on ``.awdcli.lock``, released by the kernel when the process ends, even by
+SIGKILL), and a second ``run`` or ``report`` into the same directory is refused with the PID
+of the one that holds it.
+
+The summary, ratings and figures aggregate every case; when a run of a changed study starts,
+the aggregates of the previous study are removed (:meth:`RunDir.remove_aggregates`), so an
+interrupted rerun never leaves the old tables and charts beside the new
+``study.resolved.yaml``.
 
 A case is complete when its ``result.json`` exists: it is written, atomically, after the
 time history, so a run killed at any moment leaves either a complete case or one that is
@@ -17,16 +29,26 @@ resolved inputs are unchanged is not computed again.
 
 from __future__ import annotations
 
+import datetime as _dt
 import json
+import os
+import socket
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Optional, Sequence
+from typing import Any, Iterator, Optional, Sequence
 
 import pandas as pd
 
-from awdcli.outputs import write_json, write_table
+from awdcli.errors import InputError
+from awdcli.outputs import file_mode, write_json, write_table
 from awdcli.study.runner import CaseOutcome
 
 RESULT = "result.json"
+LOCK = ".awdcli.lock"
+#: Files that aggregate all cases of a run (rewritten at the end of every run).
+AGGREGATES = ("summary.csv", "summary.parquet", "ratings.csv")
+#: File types of figures (``output.figure_format``).
+FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 class RunDir:
@@ -103,6 +125,50 @@ class RunDir:
             return pd.read_parquet(p, columns=list(columns) if columns is not None else None)
         df = pd.read_csv(p)
         return df if columns is None else df[[c for c in columns if c in df.columns]]
+
+    @contextmanager
+    def lock(self) -> Iterator[None]:
+        """Hold the directory's write lock while the block runs.
+
+        Raises
+        ------
+        InputError
+            When another process holds it (naming its PID, host and start time).
+        """
+        import fcntl
+
+        self.root.mkdir(parents=True, exist_ok=True)
+        path = self.root / LOCK
+        try:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, file_mode())
+        except OSError as exc:
+            raise InputError(f"cannot write the run directory: {exc.strerror}", file=self.root) from None
+        try:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                holder = os.read(fd, 512).decode("utf-8", "replace").split()
+                who = " ".join(holder) if holder else "another process"
+                raise InputError(f"in use by another awdcli command ({who}); wait for it to finish "
+                                 "or choose another --out", file=self.root) from None
+            os.ftruncate(fd, 0)
+            start = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+            os.write(fd, f"pid {os.getpid()} on {socket.gethostname()} since {start}\n".encode())
+            try:
+                yield
+            finally:
+                os.ftruncate(fd, 0)  # the file stays: unlinking it would race with a waiting opener
+        finally:
+            os.close(fd)  # releases the flock
+
+    def remove_aggregates(self) -> list[Path]:
+        """Delete the summary, ratings and figures (stale once the study changed)."""
+        gone = [self.root / n for n in AGGREGATES if (self.root / n).exists()]
+        if self.figures.is_dir():
+            gone += [p for p in self.figures.iterdir() if p.suffix in FIGURE_SUFFIXES]
+        for p in gone:
+            p.unlink(missing_ok=True)
+        return gone
 
     def remove_partial_files(self) -> int:
         """Delete temporary ``.*.part`` files left by a killed run; returns how many."""

@@ -11,9 +11,9 @@ import yaml
 from awdcli.cli.contract import handle_errors, print_json
 from awdcli.errors import InputError
 
-LIST_HELP = """List the library: vehicles, soils, fluids, devices, layouts or manoeuvres.
+LIST_HELP = """List the library: vehicles, soils, fluids, devices, layouts or manoeuvres; or the metrics a study may request or rate.
 
-One name per line; `--format json` gives names with descriptions and files. The library is the repository's folders, or $AWDCLI_LIBRARY when set.
+One name per line; `--format json` gives names with descriptions and files. The library is the repository's folders, or $AWDCLI_LIBRARY when set. `metrics` shows each metric with its unit, description and the manoeuvres whose default metrics include it.
 
 Example: awdcli list soils --format json
 """
@@ -38,6 +38,7 @@ class ListKind(str, Enum):
     devices = "devices"
     layouts = "layouts"
     manoeuvres = "manoeuvres"
+    metrics = "metrics"
 
 
 class ShowKind(str, Enum):
@@ -56,6 +57,10 @@ def _entries(kind: ListKind) -> list[dict]:
 
     if kind is ListKind.layouts:
         return [{"name": k, "description": v} for k, v in NAMED_LAYOUTS.items()]
+    if kind is ListKind.metrics:
+        from awdcli.metrics.registry import catalogue
+
+        return catalogue()
     if kind is ListKind.manoeuvres:
         return [{"name": k, "description": (cls.__doc__ or "").strip().splitlines()[0]}
                 for k, cls in MANOEUVRE_TYPES.items()]
@@ -150,6 +155,13 @@ def register(app: typer.Typer) -> None:
         entries = _entries(kind)
         if fmt is Format.json:
             print_json(entries)
+            return
+        if kind is ListKind.metrics:
+            width = max(len(e["name"]) for e in entries)
+            uwidth = max(len(e["unit"]) for e in entries) + 2
+            for e in entries:
+                typer.echo(f"{e['name']:<{width}}  {'[' + e['unit'] + ']':<{uwidth}}  {e['description']} "
+                           f"(manoeuvres: {', '.join(e['manoeuvres']) or 'any'})")
             return
         for e in entries:
             typer.echo(e["name"])

@@ -22,72 +22,178 @@ from awdcli.metrics.series import MissingChannel
 
 
 @dataclass(frozen=True)
+class MetricInfo:
+    """One metric (or a family of metrics named by a template) as users see it.
+
+    ``name`` is the name as written in a study, with ``{V}`` (a speed in km/h), ``{G}`` (a
+    gear), ``{pos}`` (a device position: ``centre``, ``front``, ``rear``), ``{axle}`` or
+    ``{wheel}`` where the family varies; ``pattern`` the regular expression of every name it
+    stands for; ``unit`` its unit (``-`` when dimensionless), which the name's suffix states.
+    """
+
+    name: str
+    pattern: str
+    unit: str
+    description: str
+
+
+@dataclass(frozen=True)
 class MetricGroup:
     """A function computing several metrics from one time history."""
 
     name: str
     func: Callable[[pd.DataFrame, MetricContext], dict]
-    patterns: tuple[str, ...]
+    metrics: tuple[MetricInfo, ...]
     description: str
+
+    @property
+    def patterns(self) -> tuple[str, ...]:
+        return tuple(m.pattern for m in self.metrics)
 
     def provides(self, metric: str) -> bool:
         return any(re.fullmatch(p, metric) for p in self.patterns)
 
 
 _NUM = r"\d+(?:\.\d+)?"
+_WHEEL = r"(FL|FR|RL|RR)"
+_POS = r".+"
+
+
+def _m(name: str, pattern: str, unit: str, description: str) -> MetricInfo:
+    return MetricInfo(name, pattern, unit, description)
+
+
+_TRACTION = (
+    _m("max_drawbar_pull_N", r"max_drawbar_pull_N", "N",
+       "largest drawbar pull (towing force the vehicle sustains, eq. 6.28), curve smoothed"),
+    _m("slip_at_max_drawbar_pull", r"slip_at_max_drawbar_pull", "-",
+       "vehicle slip (power-weighted wheel slip) at the largest drawbar pull"),
+    _m("slip_{axle}_at_max_drawbar_pull", r"slip_(front|rear)_at_max_drawbar_pull", "-",
+       "slip of the front or rear axle at the largest drawbar pull"),
+    _m("speed_at_max_drawbar_pull_kmh", r"speed_at_max_drawbar_pull_kmh", "km/h",
+       "vehicle speed at the largest drawbar pull"),
+    _m("max_drawbar_power_W", r"max_drawbar_power_W", "W", "largest drawbar power (drawbar pull times speed)"),
+    _m("max_net_tractive_force_{axle}_N", r"max_net_tractive_force_(front|rear)_N", "N",
+       "largest net tractive force of the front or rear axle"),
+    _m("max_net_tractive_force_{wheel}_N", rf"max_net_tractive_force_{_WHEEL}_N", "N",
+       "largest net tractive force of one wheel (FL, FR, RL, RR)"),
+    _m("slip_{wheel}_at_max_net_tractive_force", rf"slip_{_WHEEL}_at_max_net_tractive_force", "-",
+       "slip of one wheel at its largest net tractive force"),
+)
+_EFFICIENCY = (
+    _m("max_tractive_efficiency", r"max_tractive_efficiency", "-",
+       "largest tractive efficiency: drawbar power over engine power to the driveline (eq. 6.29)"),
+    _m("transmission_efficiency", r"transmission_efficiency", "-",
+       "transmission efficiency at the largest tractive efficiency (eq. 6.30)"),
+    _m("slip_efficiency", r"slip_efficiency", "-", "slip efficiency at the largest tractive efficiency (eq. 6.31)"),
+    _m("motion_efficiency", r"motion_efficiency", "-",
+       "motion efficiency at the largest tractive efficiency (eq. 6.32)"),
+    _m("drawbar_pull_at_max_tractive_efficiency_N", r"drawbar_pull_at_max_tractive_efficiency_N", "N",
+       "drawbar pull at the largest tractive efficiency"),
+)
+_ACCELERATION = (
+    _m("time_to_{V}kmh_s", rf"time_to_{_NUM}kmh_s", "s",
+       "time from the start until the speed first reaches V km/h (20, 40, 50, 60 and any V named)"),
+    _m("distance_to_{V}kmh_m", rf"distance_to_{_NUM}kmh_m", "m", "distance travelled until the speed reaches V km/h"),
+    _m("max_speed_kmh", r"max_speed_kmh", "km/h", "highest speed reached"),
+    _m("max_acceleration_mps2", r"max_acceleration_mps2", "m/s^2", "largest longitudinal acceleration, smoothed"),
+    _m("max_speed_gear{G}_kmh", r"max_speed_gear\d_kmh", "km/h", "highest speed while gear G is engaged"),
+    _m("max_acceleration_gear{G}_mps2", r"max_acceleration_gear\d_mps2", "m/s^2",
+       "largest longitudinal acceleration while gear G is engaged"),
+)
+_HANDLING = (
+    _m("understeer_gradient_deg_per_g", r"understeer_gradient_deg_per_g", "deg/g",
+       "slope of steer angle minus neutral steer angle against lateral acceleration over g, "
+       "0.05-0.3 g (positive: understeer)"),
+    _m("max_lateral_acceleration_mps2", r"max_lateral_acceleration_mps2", "m/s^2",
+       "largest lateral acceleration up to the handling limit"),
+)
+_STEADY = (
+    _m("yaw_rate_gain_{V}kmh_1ps", rf"yaw_rate_gain_{_NUM}kmh_1ps", "1/s",
+       "yaw rate over road-wheel steer angle on the V km/h plateau"),
+    _m("yaw_rate_gain_1ps", r"yaw_rate_gain_1ps", "1/s",
+       "yaw rate over road-wheel steer angle (steady state: last plateau; step steer: settled value)"),
+    _m("lateral_acceleration_gain_{V}kmh_mps2_per_deg", rf"lateral_acceleration_gain_{_NUM}kmh_mps2_per_deg",
+       "m/s^2/deg", "lateral acceleration over road-wheel steer angle on the V km/h plateau"),
+    _m("lateral_acceleration_gain_mps2_per_deg", r"lateral_acceleration_gain_mps2_per_deg", "m/s^2/deg",
+       "lateral acceleration over road-wheel steer angle (steady state: last plateau; step steer: settled)"),
+)
+_STEP = (
+    _m("yaw_rate_response_time_s", r"yaw_rate_response_time_s", "s",
+       "time from 50 % of the steer input to 90 % of the steady yaw rate"),
+    _m("yaw_rate_rise_time_s", r"yaw_rate_rise_time_s", "s", "yaw rate rise time from 10 % to 90 % of its steady value"),
+    _m("yaw_rate_settling_time_s", r"yaw_rate_settling_time_s", "s",
+       "time from 50 % of the steer input until the yaw rate stays within 5 % of its steady value"),
+    _m("yaw_rate_overshoot_pct", r"yaw_rate_overshoot_pct", "%", "yaw rate peak above its steady value"),
+    _m("peak_yaw_rate_degps", r"peak_yaw_rate_degps", "deg/s", "largest yaw rate (magnitude)"),
+    _m("steady_yaw_rate_degps", r"steady_yaw_rate_degps", "deg/s", "settled yaw rate after the steer step"),
+    _m("steady_lateral_acceleration_mps2", r"steady_lateral_acceleration_mps2", "m/s^2",
+       "settled lateral acceleration after the steer step"),
+    _m("peak_lateral_acceleration_mps2", r"peak_lateral_acceleration_mps2", "m/s^2",
+       "largest lateral acceleration (magnitude)"),
+    *(m for m in _STEADY if "{V}" not in m.name),
+)
+_LANE = (
+    _m("peak_yaw_rate_degps", r"peak_yaw_rate_degps", "deg/s", "largest yaw rate (magnitude)"),
+    _m("peak_lateral_acceleration_mps2", r"peak_lateral_acceleration_mps2", "m/s^2",
+       "largest lateral acceleration (magnitude)"),
+    _m("max_lateral_offset_m", r"max_lateral_offset_m", "m", "largest lateral displacement from the start line"),
+    _m("max_sideslip_deg", r"max_sideslip_deg", "deg", "largest body sideslip angle (magnitude)"),
+    _m("yaw_rate_lag_s", r"yaw_rate_lag_s", "s", "lag of the yaw rate behind the steer input"),
+)
+_DEVICES = (
+    _m("max_device_torque_{pos}_Nm", rf"max_device_torque_{_POS}_Nm", "N m",
+       "largest torque (magnitude) of the visco unit at position pos (centre, front, rear)"),
+    _m("max_device_core_temp_{pos}_C", rf"max_device_core_temp_{_POS}_C", "°C",
+       "highest fluid core temperature of the visco unit at pos"),
+    _m("max_device_housing_temp_{pos}_C", rf"max_device_housing_temp_{_POS}_C", "°C",
+       "highest housing temperature of the visco unit at pos"),
+    _m("max_device_pressure_{pos}_Pa", rf"max_device_pressure_{_POS}_Pa", "Pa",
+       "highest absolute bulk pressure in the visco unit at pos"),
+    _m("hump_onset_time_{pos}_s", rf"hump_onset_time_{_POS}_s", "s",
+       "first time the visco unit at pos is in hump mode (empty if it never humps)"),
+    _m("wind_up_torque_Nm", r"wind_up_torque_Nm", "N m",
+       "largest torque circulating between the propeller shafts: min(|T_front|, |T_rear|) when their signs differ"),
+)
 
 GROUPS: dict[str, MetricGroup] = {
     g.name: g
     for g in (
-        MetricGroup(
-            "traction", traction.traction_metrics,
-            (r"max_drawbar_pull_N", r"slip_at_max_drawbar_pull", r"slip_(front|rear)_at_max_drawbar_pull",
-             r"speed_at_max_drawbar_pull_kmh", r"max_drawbar_power_W",
-             r"max_net_tractive_force_(front|rear|FL|FR|RL|RR)_N", r"slip_(FL|FR|RL|RR)_at_max_net_tractive_force"),
-            "drawbar pull (eq. 6.28), slip at its maximum, drawbar power, axle and wheel forces",
-        ),
-        MetricGroup(
-            "efficiency", traction.efficiency_metrics,
-            (r"max_tractive_efficiency", r"transmission_efficiency", r"slip_efficiency",
-             r"motion_efficiency", r"drawbar_pull_at_max_tractive_efficiency_N"),
-            "tractive efficiency and its factors (eq. 6.29-6.32)",
-        ),
-        MetricGroup(
-            "acceleration", acceleration.acceleration_metrics,
-            (rf"time_to_{_NUM}kmh_s", rf"distance_to_{_NUM}kmh_m", r"max_speed_kmh",
-             r"max_acceleration_mps2", r"max_speed_gear\d_kmh", r"max_acceleration_gear\d_mps2"),
-            "time and distance to speeds, maximum speed and acceleration (per gear)",
-        ),
-        MetricGroup(
-            "handling", handling.ramp_steer_metrics,
-            (r"understeer_gradient_deg_per_g", r"max_lateral_acceleration_mps2"),
-            "understeer gradient against the neutral steer line, maximum lateral acceleration",
-        ),
-        MetricGroup(
-            "steady_state", handling.steady_state_metrics,
-            (rf"yaw_rate_gain(_{_NUM}kmh)?_1ps", rf"lateral_acceleration_gain(_{_NUM}kmh)?_mps2_per_deg"),
-            "yaw rate and lateral acceleration gains on steady plateaus",
-        ),
-        MetricGroup(
-            "step_steer", handling.step_steer_metrics,
-            (r"yaw_rate_(response|rise|settling)_time_s", r"yaw_rate_overshoot_pct",
-             r"(peak|steady)_yaw_rate_degps", r"steady_lateral_acceleration_mps2",
-             r"peak_lateral_acceleration_mps2"),
-            "step-steer transient of yaw rate and lateral acceleration",
-        ),
-        MetricGroup(
-            "lane_change", handling.lane_change_metrics,
-            (r"max_lateral_offset_m", r"max_sideslip_deg", r"yaw_rate_lag_s"),
-            "lane-change peaks, lateral offset, sideslip, yaw rate lag",
-        ),
-        MetricGroup(
-            "devices", devices.device_metrics,
-            (r"max_device_torque_.+_Nm", r"max_device_(core_temp|housing_temp)_.+_C",
-             r"max_device_pressure_.+_Pa", r"hump_onset_time_.+_s", r"wind_up_torque_Nm"),
-            "device torque, temperatures, pressure, hump onset; driveline wind-up torque",
-        ),
+        MetricGroup("traction", traction.traction_metrics, _TRACTION,
+                    "drawbar pull (eq. 6.28), slip at its maximum, drawbar power, axle and wheel forces"),
+        MetricGroup("efficiency", traction.efficiency_metrics, _EFFICIENCY,
+                    "tractive efficiency and its factors (eq. 6.29-6.32)"),
+        MetricGroup("acceleration", acceleration.acceleration_metrics, _ACCELERATION,
+                    "time and distance to speeds, maximum speed and acceleration (per gear)"),
+        MetricGroup("handling", handling.ramp_steer_metrics, _HANDLING,
+                    "understeer gradient against the neutral steer line, maximum lateral acceleration"),
+        MetricGroup("steady_state", handling.steady_state_metrics, _STEADY,
+                    "yaw rate and lateral acceleration gains on steady plateaus"),
+        MetricGroup("step_steer", handling.step_steer_metrics, _STEP,
+                    "step-steer transient of yaw rate and lateral acceleration"),
+        MetricGroup("lane_change", handling.lane_change_metrics, _LANE,
+                    "lane-change peaks, lateral offset, sideslip, yaw rate lag"),
+        MetricGroup("devices", devices.device_metrics, _DEVICES,
+                    "device torque, temperatures, pressure, hump onset; driveline wind-up torque"),
     )
 }
+
+#: Unit of a metric from its name's suffix (longest suffixes first); no suffix: dimensionless.
+UNIT_SUFFIXES: tuple[tuple[str, str], ...] = (
+    ("_deg_per_g", "deg/g"), ("_mps2_per_deg", "m/s^2/deg"), ("_1ps", "1/s"), ("_degps", "deg/s"),
+    ("_radps", "rad/s"), ("_mps2", "m/s^2"), ("_mps", "m/s"), ("_kmh", "km/h"), ("_rpm", "rpm"),
+    ("_Nm", "N m"), ("_N", "N"), ("_W", "W"), ("_Pa", "Pa"), ("_C", "°C"), ("_deg", "deg"),
+    ("_rad", "rad"), ("_pct", "%"), ("_m", "m"), ("_s", "s"),
+)
+
+
+def unit_of(name: str) -> str:
+    """The unit a metric name states by its suffix (``'-'`` for none)."""
+    for suffix, unit in UNIT_SUFFIXES:
+        if name.endswith(suffix):
+            return unit
+    return "-"
+
 
 #: Metric groups computed when a study asks for ``default``, by manoeuvre type.
 DEFAULT_GROUPS: dict[str, tuple[str, ...]] = {
@@ -115,6 +221,22 @@ class MetricRequest:
             if g not in names:
                 names.append(g)
         return names
+
+
+def catalogue() -> list[dict]:
+    """Every metric a study may request or rate, in group order: ``name``, ``unit``,
+    ``description``, ``groups`` that compute it and ``manoeuvres`` whose default metrics
+    include it (``awdcli list metrics``)."""
+    out: dict[str, dict] = {}
+    for g in GROUPS.values():
+        users = [m for m, groups in DEFAULT_GROUPS.items() if g.name in groups]
+        for info in g.metrics:
+            entry = out.setdefault(info.name, {"name": info.name, "unit": info.unit,
+                                               "description": info.description, "groups": [],
+                                               "manoeuvres": []})
+            entry["groups"].append(g.name)
+            entry["manoeuvres"] += [m for m in users if m not in entry["manoeuvres"]]
+    return list(out.values())
 
 
 def group_of(metric: str) -> str:

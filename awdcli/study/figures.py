@@ -14,18 +14,15 @@ import numpy as np
 import pandas as pd
 
 from awdcli.metrics import MetricContext
+from awdcli.metrics.registry import UNIT_SUFFIXES
 from awdcli.metrics.handling import handling_curve, limit_index, neutral_steer_deg
 from awdcli.metrics.series import MissingChannel
 from awdcli.metrics.traction import traction_curves
 from awdcli.outputs import save_figure
 from awdcli.study.store import FIGURE_SUFFIXES
 
-_UNITS = [
-    ("_deg_per_g", "deg/g"), ("_mps2_per_deg", "(m/s²)/deg"), ("_1ps", "1/s"), ("_degps", "deg/s"),
-    ("_radps", "rad/s"), ("_mps2", "m/s²"), ("_mps", "m/s"), ("_kmh", "km/h"), ("_rpm", "rpm"),
-    ("_Nm", "N m"), ("_N", "N"), ("_W", "W"), ("_Pa", "Pa"), ("_C", "°C"), ("_deg", "deg"),
-    ("_rad", "rad"), ("_pct", "%"), ("_m", "m"), ("_s", "s"),
-]
+_UNITS = [(suffix, unit.replace("m/s^2/deg", "(m/s²)/deg").replace("^2", "²"))
+          for suffix, unit in UNIT_SUFFIXES]
 
 
 def split_unit(name: str) -> tuple[str, str]:

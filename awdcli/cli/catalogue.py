@@ -153,6 +153,10 @@ def register(app: typer.Typer) -> None:
         fmt: Format = typer.Option(Format.text, "--format", help="Output format."),
     ) -> None:
         entries = _entries(kind)
+        if not entries and kind.value in ("vehicles", "soils", "fluids", "devices"):
+            from awdcli.config.library import where_library
+
+            typer.echo(f"note: the library has no {kind.value}: {where_library()}", err=True)
         if fmt is Format.json:
             print_json(entries)
             return

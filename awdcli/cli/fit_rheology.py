@@ -108,7 +108,7 @@ def register(app: typer.Typer) -> None:
     def fit_rheology(
         file: Path = typer.Argument(..., help="Rheometer file: plain CSV or TRIOS-style export."),
         out: Path = typer.Option(
-            Path("fluid.yaml"), "--out", "-o", help="Fluid file to write (YAML)."
+            Path("runs/fit-rheology/fluid.yaml"), "--out", "-o", help="Fluid file to write (YAML)."
         ),
         name: Optional[str] = typer.Option(
             None, "--name", help="Fluid name (default: stem of --out)."

@@ -1,7 +1,9 @@
 """The data library: where library names (``defender110``, ``clay``, ``lsd2``) are found.
 
-The library root is ``$AWDCLI_LIBRARY`` when set, else the repository root (the parent of
-the ``awdcli`` package folder). A name of kind K resolves to
+The library root is ``$AWDCLI_LIBRARY`` when set; else the copy a wheel carries
+(``awdcli/library``, made by the build); else the repository root (the parent of the
+``awdcli`` package folder, for a source checkout or an editable install). A name of kind K
+resolves to
 ``<root>/<folder of K>/<name>.(yaml|yml|toml)``. A reference with a path separator or a file
 extension is a path, relative to the file that contains it (or to the current folder).
 """
@@ -29,7 +31,20 @@ def library_root() -> Path:
     env = os.environ.get("AWDCLI_LIBRARY")
     if env:
         return Path(env).expanduser()
-    return Path(__file__).resolve().parent.parent.parent
+    package = Path(__file__).resolve().parent.parent
+    packaged = package / "library"
+    if packaged.is_dir():
+        return packaged
+    return package.parent
+
+
+def where_library() -> str:
+    """The library root, with how it was chosen, for messages about an empty library."""
+    env = os.environ.get("AWDCLI_LIBRARY")
+    root = library_root()
+    if env:
+        return f"{root} (from AWDCLI_LIBRARY)"
+    return f"{root} (set AWDCLI_LIBRARY to a folder with vehicles/, soils/, fluids/, devices/)"
 
 
 def list_names(kind: str) -> list[str]:
@@ -69,5 +84,8 @@ def resolve_ref(ref: str, kind: str, base_dir: Path | None = None, file: object 
         p = folder / f"{ref}{ext}"
         if p.is_file():
             return p
-    known = ", ".join(list_names(kind)) or "none"
-    raise InputError(f"unknown {kind} {ref!r} (library {kind}s: {known})", file=file, field=field)
+    names = list_names(kind)
+    if not names:
+        raise InputError(f"unknown {kind} {ref!r}: the library has no {FOLDERS[kind]}: {where_library()}",
+                         file=file, field=field)
+    raise InputError(f"unknown {kind} {ref!r} (library {kind}s: {', '.join(names)})", file=file, field=field)

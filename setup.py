@@ -7,6 +7,7 @@ repository beside it, so ``build_py`` copies their library files into the packag
 else is configured in ``pyproject.toml``.
 """
 
+import shutil
 from pathlib import Path
 
 from setuptools import setup
@@ -24,10 +25,12 @@ class BuildPyWithLibrary(build_py):
         super().run()
         if getattr(self, "editable_mode", False):
             return  # an editable install reads the repository folders themselves
+        library = Path(self.build_lib) / "awdcli" / "library"
+        shutil.rmtree(library, ignore_errors=True)  # no file removed from the repository survives
         for folder in LIBRARY_FOLDERS:
             for src in sorted((ROOT / folder).glob("*")):
                 if src.is_file() and src.suffix.lower() in LIBRARY_SUFFIXES:
-                    dest = Path(self.build_lib) / "awdcli" / "library" / folder / src.name
+                    dest = library / folder / src.name
                     self.mkpath(str(dest.parent))
                     self.copy_file(str(src), str(dest))
 

@@ -80,8 +80,12 @@ def write_table(df, path: str | os.PathLike) -> Path:
     return target
 
 
-def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> Path:
-    """Save a matplotlib figure (PNG or SVG by suffix) atomically and close it."""
+#: Resolution of PNG figures [dots per inch]: sharp in a printed report.
+FIGURE_DPI = 200
+
+
+def save_figure(fig, path: str | os.PathLike, dpi: int = FIGURE_DPI) -> Path:
+    """Save a matplotlib figure (PNG, SVG or PDF by suffix) atomically and close it."""
     import matplotlib.pyplot as plt
 
     target = Path(path)

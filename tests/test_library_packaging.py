@@ -77,9 +77,10 @@ def test_fit_rheology_without_out_writes_into_a_run_folder(tmp_path, monkeypatch
 def test_built_wheel_carries_the_library_and_runs_the_quick_start(tmp_path):
     """Build a wheel, install it (no dependencies: those of this interpreter are reused) into
     a fresh venv and run `list vehicles` and the quick start from another folder."""
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "AWDCLI_LIBRARY")}
     wheels = tmp_path / "wheels"
     build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(ROOT)],
-                           capture_output=True, text=True, cwd=tmp_path)
+                           capture_output=True, text=True, cwd=tmp_path, env=env)
     assert build.returncode == 0, build.stderr
     (wheel,) = wheels.glob("awdcli-*.whl")
     venv = tmp_path / "venv"
@@ -87,12 +88,12 @@ def test_built_wheel_carries_the_library_and_runs_the_quick_start(tmp_path):
     vpy = venv / "bin" / "python"
     purelib = subprocess.run([str(vpy), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
                              capture_output=True, text=True, check=True).stdout.strip()
+    inst = subprocess.run([sys.executable, "-m", "pip", "--python", str(vpy), "install", "--no-deps", "-q",
+                           str(wheel)], capture_output=True, text=True, env=env)
+    assert inst.returncode == 0, inst.stderr
+    # then the dependencies: this interpreter's (its own awdcli, if any, comes after the wheel's)
     deps = {sysconfig.get_path("purelib"), sysconfig.get_path("platlib")}
     Path(purelib, "awdcli_test_dependencies.pth").write_text("\n".join(sorted(deps)) + "\n")
-    inst = subprocess.run([sys.executable, "-m", "pip", "--python", str(vpy), "install", "--no-deps", "-q",
-                           str(wheel)], capture_output=True, text=True)
-    assert inst.returncode == 0, inst.stderr
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "AWDCLI_LIBRARY")}
     env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()

@@ -72,6 +72,27 @@ def _pyplot():
     return plt
 
 
+def pressure_axis_is_log(pressure) -> bool:
+    """A log axis only for a pressure that spans more than a decade (a hump's rise); a bulk
+    pressure that stays near 1 bar reads better on a linear axis."""
+    import numpy as np
+
+    p = np.asarray(pressure, dtype=float)
+    p = p[np.isfinite(p) & (p > 0)]
+    return bool(p.size) and float(p.max() / p.min()) > 10.0
+
+
+def peak_reached(time_s, torque_Nm, rel_tol: float = 0.005) -> tuple[float, float]:
+    """The peak torque [N m] and the first time [s] the torque comes within ``rel_tol`` of it
+    (the start of a plateau, e.g. at the drive torque limit, rather than a noise maximum on it)."""
+    import numpy as np
+
+    tq = np.asarray(torque_Nm, dtype=float)
+    peak = float(np.nanmax(tq))
+    first = int(np.argmax(tq >= peak - rel_tol * abs(peak)))
+    return peak, float(np.asarray(time_s, dtype=float)[first])
+
+
 def rig_figure(table, title: str):
     """Time histories of one rig run (fig. 5.26 / 5.30 panels)."""
     plt = _pyplot()
@@ -93,9 +114,13 @@ def rig_figure(table, title: str):
     ax.set_ylabel("temperature [C]")
     ax.set_title("(c) temperatures")
     ax = axes[1, 1]
-    ax.plot(t, table["pressure_Pa"] / 1e5, color="tab:red", label="bulk pressure")
-    ax.set_ylabel("bulk pressure [bar]")
-    ax.set_yscale("log")
+    bar = table["pressure_Pa"] / 1e5
+    ax.plot(t, bar, color="tab:red", label="bulk pressure")
+    if pressure_axis_is_log(bar):
+        ax.set_yscale("log")
+        ax.set_ylabel("bulk pressure [bar] (log scale)")
+    else:
+        ax.set_ylabel("bulk pressure [bar]")
     ax2 = ax.twinx()
     ax2.plot(t, 100.0 * table["air_volume_fraction"], color="tab:blue", label="air voids")
     ax2.set_ylabel("air voids [% of housing volume]")
@@ -109,11 +134,17 @@ def rig_figure(table, title: str):
     ax.set_title("(e) inner plate axial position")
     ax = axes[2, 1]
     ax.plot(t, 1e3 * table["tab_twist_rad"], color="tab:purple", label="tab twist")
-    ax.plot(t, table["mode"], color="0.4", drawstyle="steps-post", label="mode (1 = hump)")
-    ax.set_ylabel("tab twist [mrad] / mode [-]")
+    ax.set_ylabel("tab twist [mrad]", color="tab:purple")
     ax.set_xlabel("time [s]")
     ax.set_title("(f) tab twist and mode")
-    for a in (axes[0, 0], axes[0, 1], axes[1, 0], axes[2, 0], axes[2, 1]):
+    ax2 = ax.twinx()  # the mode on its own axis: shear or hump, not a number of mrad
+    ax2.plot(t, table["mode"], color="0.4", drawstyle="steps-post", label="mode")
+    ax2.set_ylim(-0.15, 1.15)
+    ax2.set_yticks([0, 1], ["shear", "hump"])
+    ax2.set_ylabel("mode")
+    lines = ax.get_lines() + ax2.get_lines()
+    ax.legend(lines, [ln.get_label() for ln in lines], loc="best")
+    for a in (axes[0, 0], axes[0, 1], axes[1, 0], axes[2, 0]):
         a.legend(loc="best")
     for a in axes.flat:
         a.grid(True, alpha=0.3)
@@ -198,8 +229,8 @@ def register(app: typer.Typer) -> None:
             "initial_temp_C": temperature,
             "shift_critical_rate": shift,
             "duration_s": float(t_prof[-1]),
-            "peak_torque_Nm": float(result.table["torque_Nm"].max()),
-            "peak_torque_time_s": float(result.table["time_s"][result.table["torque_Nm"].idxmax()]),
+            "peak_torque_Nm": peak_reached(result.table["time_s"], result.table["torque_Nm"])[0],
+            "peak_torque_time_s": peak_reached(result.table["time_s"], result.table["torque_Nm"])[1],
             "final_core_temp_C": float(result.table["core_temp_C"].iloc[-1]),
             "max_pressure_Pa": float(result.table["pressure_Pa"].max()),
             "hump_onset_s": result.meta["hump_onset_s"],
@@ -230,8 +261,8 @@ def register(app: typer.Typer) -> None:
             return
         hump = "no hump" if summary["hump_onset_s"] is None else f"hump from {summary['hump_onset_s']:.1f} s"
         typer.echo(
-            f"{dev_name}/{flu_name} {model.value}: peak torque {summary['peak_torque_Nm']:.1f} N m at "
-            f"{summary['peak_torque_time_s']:.1f} s, core {summary['final_core_temp_C']:.1f} C at the end, "
+            f"{dev_name}/{flu_name} {model.value}: peak torque {summary['peak_torque_Nm']:.1f} N m, first "
+            f"reached at {summary['peak_torque_time_s']:.1f} s, core {summary['final_core_temp_C']:.1f} C at the end, "
             f"max pressure {summary['max_pressure_Pa'] / 1e5:.2f} bar, {hump}"
         )
         for f in files:

@@ -75,6 +75,18 @@ def parse_angles(text: str) -> list[float]:
     return values
 
 
+def contact_modes(modes) -> str:
+    """The contact modes the sweep actually used, for the title: the elastic tyre model runs
+    in rigid-wheel mode on soil softer than the tyre (thesis 3.2), which the title must say."""
+    counts = {m: int(n) for m, n in modes.value_counts().items()}
+    if not counts:
+        return ""
+    if len(counts) == 1:
+        (mode,) = counts
+        return f" in {mode} mode at every point"
+    return " (modes: " + ", ".join(f"{m} at {n} points" for m, n in sorted(counts.items())) + ")"
+
+
 def sweep_figure(table, title: str):
     """Forces [N], sinkage [cm] and drive torque [N m] versus slip [-], a line per slip angle."""
     import matplotlib
@@ -157,9 +169,10 @@ def register(app: typer.Typer) -> None:
         table = tyre_sweep(soil_from_config(soil_cfg), tyre, opts, load, slips, angles,
                            passes=passes, speed_mps=speed)
         csv_path = write_table(table, Path(out) / "tyre_sweep.csv")
-        model = "Wong-Reece rigid wheel" if wong_reece else ("rigid wheel" if rigid else
-                                                              "elastic tyre")
-        title = (f"{model} R = {tyre.radius:.3f} m, b = {tyre.width:.3f} m, "
+        model = "Wong-Reece rigid wheel" if wong_reece else ("Rigid wheel" if rigid else
+                                                              "Elastic tyre model")
+        modes = "" if (rigid or wong_reece) and set(table["mode"]) <= {"rigid"} else contact_modes(table["mode"])
+        title = (f"{model}{modes}: R = {tyre.radius:.3f} m, b = {tyre.width:.3f} m, "
                  f"p = {tyre.inflation_pressure / 1e5:.2f} bar on {soil_cfg.name}, "
                  f"load {load:g} N, pass {passes}")
         png_path = save_figure(sweep_figure(table, title), Path(out) / "tyre_sweep.png")

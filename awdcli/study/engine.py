@@ -71,7 +71,7 @@ def resolved_document(study: PreparedStudy) -> dict[str, Any]:
         "metrics": list(s.metrics),
         "ratings": canonical(study.ratings),
         "figures": canonical(study.figures),
-        "output": {"format": s.output_format},
+        "output": {"format": s.output_format, "figure_format": s.figure_format},
         "cases": [
             {
                 "id": c.case_id,
@@ -192,7 +192,8 @@ def _run_locked(study: PreparedStudy, run: RunDir, executor, force: bool, progre
 
         result.figures, result.figure_errors = render_all(run, summary, ratings, study.ratings,
                                                           study.figures, _contexts(study),
-                                                          study.varied_keys, study.spec.name)
+                                                          study.varied_keys, study.spec.name,
+                                                          study.spec.figure_format)
         for msg in result.figure_errors:
             print(f"warning: {msg}", file=sys.stderr)
     return result

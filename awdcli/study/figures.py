@@ -87,16 +87,26 @@ def _group_text(group: Mapping) -> str:
     return "; ".join(f"{k}: {v}" for k, v in group.items())
 
 
+#: Font sizes of the rating charts [pt]: at 200 dpi a 10 pt label is about 28 px high.
+RATING_LABEL_PT = 10
+RATING_TICK_PT = 11
+
+
 def rating_chart(ratings: pd.DataFrame, metric: str, group_by: Sequence[str], label_keys: Sequence[str],
                  summary: pd.DataFrame, title: Optional[str] = None):
-    """Grouped bars of ``metric`` per case, one cluster per group, labelled with the rating [%]."""
+    """Grouped bars of ``metric`` per case, one cluster per group, labelled with the rating [%].
+
+    With one group the bars are named on the x axis; with several a legend names the cases
+    (one colour per case across the clusters) and the axis the groups.
+    """
     plt = _plt()
     r = ratings[ratings["metric"] == metric]
     merged = r.merge(summary[["case_id", *[k for k in label_keys if k in summary.columns]]],
                      on="case_id", how="left", suffixes=("", "_s"))
     groups = _groups(merged, group_by)
     n_max = max((len(df) for _, df in groups), default=1)
-    fig, ax = plt.subplots(figsize=(max(6.0, 1.0 + 0.55 * n_max * len(groups)), 4.8))
+    single = len(groups) == 1
+    fig, ax = plt.subplots(figsize=(max(6.4, 1.2 + 0.75 * n_max * len(groups)), 5.0))
     width = 0.8 / max(n_max, 1)
     labels_all = []
     for df in (d for _, d in groups):
@@ -107,26 +117,42 @@ def rating_chart(ratings: pd.DataFrame, metric: str, group_by: Sequence[str], la
     n_col = 10 if len(labels_all) <= 10 else 20
     colours = plt.get_cmap(f"tab{n_col}")
     handles = {}
+    ticks, tick_labels = [], []
+    top = 0.0
     for gi, (group, df) in enumerate(groups):
         for j, (_, row) in enumerate(df.iterrows()):
             lab = _case_label(row, label_keys)
             x = gi + (j - (len(df) - 1) / 2) * width
             val = row["value"]
-            bar = ax.bar(x, 0.0 if not np.isfinite(val) else val, width * 0.92,
-                         color=colours(labels_all.index(lab) % n_col))
+            y = 0.0 if not np.isfinite(val) else val
+            top = max(top, y)
+            bar = ax.bar(x, y, width * 0.92, color=colours(labels_all.index(lab) % n_col))
             handles.setdefault(lab, bar)
+            ticks.append(x)
+            tick_labels.append(lab)
             pct = row["rating_pct"]
-            text = f"{pct:.0f}%" if np.isfinite(pct) else "n/a"
-            ax.annotate(text, (x, 0.0 if not np.isfinite(val) else val), ha="center",
-                        va="bottom", fontsize=8, xytext=(0, 2), textcoords="offset points")
-    ax.set_xticks(range(len(groups)))
-    ax.set_xticklabels([_group_text(g) or "all cases" for g, _ in groups])
-    ax.set_ylabel(axis_label(metric))
+            text = f"{pct:.0f} %" if np.isfinite(pct) else "n/a"
+            ax.annotate(text, (x, y), ha="center", va="bottom", fontsize=RATING_LABEL_PT,
+                        fontweight="bold", xytext=(0, 3), textcoords="offset points")
+    if top > 0:
+        ax.set_ylim(0, top * 1.12)  # room for the labels above the tallest bar
+    if single:
+        ax.set_xticks(ticks)
+        ax.set_xticklabels(tick_labels, fontsize=RATING_TICK_PT, rotation=30 if len(ticks) > 5 else 0,
+                           ha="right" if len(ticks) > 5 else "center")
+        gt = _group_text(groups[0][0]) if groups else ""
+        if gt:
+            ax.set_xlabel(gt, fontsize=RATING_TICK_PT)
+    else:
+        ax.set_xticks(range(len(groups)))
+        ax.set_xticklabels([_group_text(g) or "all cases" for g, _ in groups], fontsize=RATING_TICK_PT)
+        ax.legend(handles.values(), handles.keys(), fontsize=RATING_LABEL_PT, ncol=min(4, len(handles)),
+                  loc="upper center", bbox_to_anchor=(0.5, -0.1))
+    ax.tick_params(axis="y", labelsize=RATING_TICK_PT)
+    ax.set_ylabel(axis_label(metric), fontsize=RATING_TICK_PT)
     ref = r["reference_case_id"].dropna().unique()
     ax.set_title(title or f"{split_unit(metric)[0].capitalize()} rated against "
-                 f"{', '.join(map(str, ref)) if len(ref) else 'the reference'} (= 100 %)")
-    ax.legend(handles.values(), handles.keys(), fontsize=8, ncol=min(4, len(handles)),
-              loc="upper center", bbox_to_anchor=(0.5, -0.12))
+                 f"{', '.join(map(str, ref)) if len(ref) else 'the reference'} (= 100 %)", fontsize=12)
     ax.grid(axis="y", alpha=0.3)
     return fig
 
@@ -163,9 +189,11 @@ def _curve_figure(kind: str, cases: pd.DataFrame, load, contexts, label_keys, gr
                 cur = traction_curves(ch, ctx)
                 if kind == "drawbar_pull_slip":
                     ax.plot(100 * cur["slip"], cur["drawbar_pull_N"], color=c, label=lab)
-                elif kind == "force_slip":
-                    ax.plot(100 * cur["slip_front"], cur["force_front_N"], color=c, label=f"{lab}: front axle")
-                    ax.plot(100 * cur["slip_rear"], cur["force_rear_N"], color=c, ls="--", label=f"{lab}: rear axle")
+                elif kind == "force_slip":  # several cases: one legend entry per case, styles below
+                    ax.plot(100 * cur["slip_front"], cur["force_front_N"], color=c,
+                            label=f"{lab}: front axle" if single else lab)
+                    ax.plot(100 * cur["slip_rear"], cur["force_rear_N"], color=c, ls="--",
+                            label=f"{lab}: rear axle" if single else "_nolegend_")
                     if single:  # fig. 6.9: every wheel too
                         for w, ls in zip(("FL", "FR", "RL", "RR"), (":", (0, (1, 3)), "-.", (0, (3, 1, 1, 1)))):
                             ax.plot(100 * cur[f"slip_{w}"], cur[f"Fx_{w}_N"], color="0.4", ls=ls, lw=1,
@@ -184,6 +212,9 @@ def _curve_figure(kind: str, cases: pd.DataFrame, load, contexts, label_keys, gr
         except MissingChannel:
             continue
         plotted += 1
+    if kind == "force_slip" and not single and ax.lines:  # the line styles, once
+        ax.plot([], [], color="0.3", label="front axle (solid)")
+        ax.plot([], [], color="0.3", ls="--", label="rear axle (dashed)")
     if kind == "handling_diagram":
         ctx0 = next(iter(contexts.values()), MetricContext()) if contexts else MetricContext()
         if ctx0.wheelbase_m and ax.lines:
@@ -252,8 +283,10 @@ def _time_history_figure(channels: Sequence[str], cases: pd.DataFrame, load, lab
             if name in ch.columns:
                 ax.plot(ch["time_s"], ch[name], color=colours(i % 10), label=_case_label(row, label_keys))
     for ax, name in zip(axes[:, 0], channels):
-        ax.set_ylabel(axis_label(name), fontsize=8)
+        ax.set_ylabel(axis_label(name), fontsize=9)
         ax.grid(alpha=0.3)
+        if ax.lines and all(_whole_numbers(line.get_ydata()) for line in ax.lines):
+            _integer_axis(ax)  # gear, stage, mode: ticks at the values the channel takes
     axes[-1, 0].set_xlabel("Time [s]")
     if axes[0, 0].lines:
         axes[0, 0].legend(fontsize=8)
@@ -262,10 +295,30 @@ def _time_history_figure(channels: Sequence[str], cases: pd.DataFrame, load, lab
     return fig, plotted
 
 
+def _whole_numbers(values) -> bool:
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    return bool(v.size) and bool(np.all(v == np.round(v)))
+
+
+def _integer_axis(ax) -> None:
+    """Integer ticks (at most one per value) and step-drawn lines on ``ax``."""
+    from matplotlib.ticker import MaxNLocator
+
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1))
+    for line in ax.lines:
+        line.set_drawstyle("steps-post")
+    lo, hi = ax.get_ylim()
+    if hi - lo < 2:  # a channel with one or two values: keep a margin around them
+        ax.set_ylim(np.floor(lo + 0.25) - 0.5, np.ceil(hi - 0.25) + 0.5)
+
+
 def render_all(run, summary: pd.DataFrame, ratings: pd.DataFrame, rating_specs: Sequence[dict],
                figure_specs: Sequence[dict], contexts: Mapping[str, MetricContext],
-               varied_keys: Sequence[str], study_name: str = "") -> tuple[list[Path], list[str]]:
-    """Render every figure of the study into ``run.figures``; returns the files and errors.
+               varied_keys: Sequence[str], study_name: str = "", figure_format: str = "png",
+               ) -> tuple[list[Path], list[str]]:
+    """Render every figure of the study into ``run.figures`` as ``figure_format`` files (``png``,
+    ``svg``, ``pdf``); returns the files and errors.
 
     Curves of one chart are told apart by the varied keys not used for grouping.
     """
@@ -299,7 +352,7 @@ def render_all(run, summary: pd.DataFrame, ratings: pd.DataFrame, rating_specs: 
                              f"{ref_text} = 100 %{per}")
                     fig = rating_chart(ratings, r["metric"], r["group_by"], label_keys, summary,
                                        _prefix(study_name) + title)
-                    written.append(save_figure(fig, run.figures / f"rating_{_safe(r['metric'])}.png"))
+                    written.append(save_figure(fig, run.figures / f"rating_{_safe(r['metric'])}.{figure_format}"))
                 continue
             for group, df in _groups(summary, group_by):
                 label_keys = [k for k in varied_keys if k not in group_by]
@@ -313,7 +366,7 @@ def render_all(run, summary: pd.DataFrame, ratings: pd.DataFrame, rating_specs: 
                     ax0 = fig.axes[0]
                     ax0.set_title(_prefix(study_name) + ax0.get_title())
                 suffix = ("__" + _safe("_".join(str(v) for v in group.values()))) if group else ""
-                name = f"{spec.get('name') or ftype}{suffix}.png"
+                name = f"{spec.get('name') or ftype}{suffix}.{figure_format}"
                 if n == 0:
                     _plt().close(fig)
                     errors.append(f"figure {name}: no case in the group has a usable time history")

@@ -50,6 +50,7 @@ def spec_from_config(study: StudyConfig) -> StudySpec:
         ratings=ratings,
         figures=figures,
         output_format=study.output.format,
+        figure_format=study.output.figure_format,
         file=None if study.source is None else str(study.source),
         base_dir=None if study.base_dir is None else str(study.base_dir),
     )

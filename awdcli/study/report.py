@@ -84,8 +84,9 @@ def _rerender_locked(run: RunDir, doc: dict[str, Any], summary: pd.DataFrame) ->
     contexts = {c["id"]: _context(c.get("metric_context")) for c in doc["cases"]}
     varied = list((doc.get("matrix") or {}).keys())
     name = (doc.get("study") or {}).get("name") or ""
+    figure_format = (doc.get("output") or {}).get("figure_format") or "png"
     figs, errors = render_all(run, summary, ratings, ratings_spec, doc.get("figures") or [], contexts, varied,
-                              name)
+                              name, figure_format)
     return Report(figs, errors, ratings)
 
 

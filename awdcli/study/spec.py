@@ -50,6 +50,7 @@ class StudySpec:
     ratings: Optional[Sequence[Mapping[str, Any]]] = None
     figures: Optional[Sequence[Mapping[str, Any]]] = None
     output_format: str = "parquet"
+    figure_format: str = "png"
     description: str = ""
     file: Optional[str] = None
     base_dir: Optional[str] = None

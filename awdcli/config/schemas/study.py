@@ -49,9 +49,11 @@ class FigureConfig(Model):
 
 
 class OutputConfig(Model):
-    """Format of the time-series and summary tables."""
+    """Format of the time-series tables and of the figures."""
 
     format: Literal["parquet", "csv"] = "parquet"
+    figure_format: Literal["png", "svg", "pdf"] = Field(
+        "png", description="file type of the figures: png (200 dpi), or svg / pdf (vector, for reports)")
 
 
 class StudyConfig(Model):

@@ -102,7 +102,8 @@ def test_built_wheel_carries_the_library_and_runs_the_quick_start(tmp_path):
     assert where.stdout.startswith(purelib), where.stdout + where.stderr  # the wheel, not the checkout
     listed = subprocess.run(["awdcli", "list", "vehicles"], capture_output=True, text=True, env=env, cwd=elsewhere)
     assert listed.returncode == 0 and listed.stdout.split() == ["defender110"], listed.stderr
-    run = subprocess.run(["awdcli", "run", str(ROOT / "studies" / "quickstart.yaml"), "-q"],
+    # one worker: the fresh install compiles its kernels once, not once per worker process
+    run = subprocess.run(["awdcli", "run", str(ROOT / "studies" / "quickstart.yaml"), "-q", "--jobs", "1"],
                          capture_output=True, text=True, env=env, cwd=elsewhere)
     assert run.returncode == 0, run.stderr
     summary = (elsewhere / "runs" / "quickstart" / "summary.csv").read_text().splitlines()

@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 
 from awdcli.cli.app import app
 from awdcli.errors import InputError
-from awdcli.outputs import write_text
+from awdcli.outputs import save_figure, write_text
 from awdcli.study.engine import run_study
 from awdcli.study.executors import SerialExecutor
 from awdcli.study.load import prepare_study_file
@@ -74,9 +74,12 @@ def test_run_directory_files_readable_by_the_group(tmp_path, umask, monkeypatch)
     monkeypatch.setenv("AWDCLI_TEST_SLEEP", "0")
     st = prepare_study_file(write_study(tmp_path, speeds="[15]"), runner=RUNNER)
     out = tmp_path / "out"
-    run_study(st, out, SerialExecutor(), progress=False, figures=True)
+    run_study(st, out, SerialExecutor(), progress=False, figures=False)
+    import matplotlib.pyplot as plt
+
+    save_figure(plt.figure(), out / "figures" / "f.png")
     files = [p for p in out.rglob("*") if p.is_file()]
-    assert any(p.suffix == ".png" for p in files) and any(p.name == "result.json" for p in files)
+    assert {"f.png", "result.json", "summary.parquet", ".awdcli.lock"} <= {p.name for p in files}
     assert {oct(p.stat().st_mode & 0o777) for p in files} == {oct(0o644)}
 
 
@@ -129,15 +132,17 @@ def test_interrupted_rerun_of_a_changed_study_leaves_no_stale_aggregates(tmp_pat
     monkeypatch.setenv("AWDCLI_TEST_SLEEP", "0")
     out = tmp_path / "out"
     st = prepare_study_file(write_study(tmp_path, speeds="[15]"), runner=RUNNER)
-    run_study(st, out, SerialExecutor(), progress=False, figures=True)
-    assert (out / "summary.csv").exists() and list((out / "figures").glob("*.png"))
+    run_study(st, out, SerialExecutor(), progress=False, figures=False)
+    for name in ("rating_max_drawbar_pull_N.png", "force_slip.svg"):  # charts of this study
+        write_text(out / "figures" / name, "chart")
+    assert (out / "summary.csv").exists()
     # an unchanged study keeps its (still valid) aggregates while it reruns
     with pytest.raises(KeyboardInterrupt):
-        run_study(st, out, _InterruptAfterOne(), force=True, progress=False, figures=True)
-    assert (out / "summary.csv").exists()
+        run_study(st, out, _InterruptAfterOne(), force=True, progress=False, figures=False)
+    assert (out / "summary.csv").exists() and len(list((out / "figures").iterdir())) == 2
     changed = prepare_study_file(write_study(tmp_path, speeds="[15, 16]"), runner=RUNNER)
     with pytest.raises(KeyboardInterrupt):
-        run_study(changed, out, _InterruptAfterOne(), force=True, progress=False, figures=True)
+        run_study(changed, out, _InterruptAfterOne(), force=True, progress=False, figures=False)
     left = sorted(p.name for p in out.iterdir())
     assert not {"summary.csv", "summary.parquet", "ratings.csv"} & set(left)
     assert not list((out / "figures").iterdir())
@@ -224,3 +229,17 @@ def test_closed_output_pipe_does_not_stop_the_run(tmp_path):
     assert proc.wait(timeout=120) == 0
     summary = (out / "summary.csv").read_text().splitlines()
     assert len(summary) == 5
+
+
+def test_out_that_is_a_file_or_read_only_is_an_input_error(tmp_path):
+    f = tmp_path / "taken"
+    f.write_text("")
+    with pytest.raises(InputError, match=f"{f}: is a file, not a run directory"):
+        with RunDir(f).lock():
+            pass
+    if os.geteuid() != 0:  # root writes anywhere
+        ro = tmp_path / "ro"
+        ro.mkdir(mode=0o555)
+        with pytest.raises(InputError, match="cannot write the run directory"):
+            with RunDir(ro / "out").lock():
+                pass

@@ -137,10 +137,12 @@ class RunDir:
         """
         import fcntl
 
-        self.root.mkdir(parents=True, exist_ok=True)
         path = self.root / LOCK
         try:
+            self.root.mkdir(parents=True, exist_ok=True)
             fd = os.open(path, os.O_RDWR | os.O_CREAT, file_mode())
+        except FileExistsError:
+            raise InputError("is a file, not a run directory", file=self.root) from None
         except OSError as exc:
             raise InputError(f"cannot write the run directory: {exc.strerror}", file=self.root) from None
         try:

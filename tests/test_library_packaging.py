@@ -4,9 +4,11 @@ and where `fit-rheology` writes without --out."""
 import glob
 import os
 import re
+import shutil
 import subprocess
 import sys
 import sysconfig
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -78,11 +80,21 @@ def test_built_wheel_carries_the_library_and_runs_the_quick_start(tmp_path):
     """Build a wheel, install it (no dependencies: those of this interpreter are reused) into
     a fresh venv and run `list vehicles` and the quick start from another folder."""
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "AWDCLI_LIBRARY")}
+    src = tmp_path / "src"  # a copy of what the build reads, so the checkout gets no build/ folder
+    for name in ("awdcli", "vehicles", "soils", "fluids", "devices", "cases"):
+        shutil.copytree(ROOT / name, src / name, ignore=shutil.ignore_patterns("__pycache__", "examples"))
+    for name in ("pyproject.toml", "setup.py", "MANIFEST.in", "README.md"):
+        shutil.copy(ROOT / name, src / name)
     wheels = tmp_path / "wheels"
-    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(ROOT)],
+    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(src)],
                            capture_output=True, text=True, cwd=tmp_path, env=env)
     assert build.returncode == 0, build.stderr
     (wheel,) = wheels.glob("awdcli-*.whl")
+    with zipfile.ZipFile(wheel) as zf:
+        packaged = {n for n in zf.namelist() if n.startswith("awdcli/library/")}
+    shipped = {f"awdcli/library/{p.parent.name}/{p.name}" for d in ("vehicles", "soils", "fluids", "devices", "cases")
+               for p in (ROOT / d).glob("*.yaml")}
+    assert packaged == shipped
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
     vpy = venv / "bin" / "python"

@@ -138,8 +138,8 @@ def _same_study(old: Optional[dict], new: dict) -> bool:
     """True when two resolved study documents describe the same study (creation time aside)."""
     if not isinstance(old, dict):
         return False
-    strip = lambda d: {k: v for k, v in d.items() if k != "created_utc"}  # noqa: E731
-    return canonical(strip(old)) == canonical(strip(new))
+    old, new = ({k: v for k, v in d.items() if k != "created_utc"} for d in (old, new))
+    return canonical(old) == canonical(new)
 
 
 def _previous_resolved(run: RunDir) -> Optional[dict]:

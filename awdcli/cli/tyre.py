@@ -77,14 +77,16 @@ def parse_angles(text: str) -> list[float]:
 
 def contact_modes(modes) -> str:
     """The contact modes the sweep actually used, for the title: the elastic tyre model runs
-    in rigid-wheel mode on soil softer than the tyre (thesis 3.2), which the title must say."""
+    in rigid mode where the soil yields before the tyre deflects (loam at the appendix A
+    pressures, docs/soils.md), which the title must say."""
     counts = {m: int(n) for m, n in modes.value_counts().items()}
     if not counts:
         return ""
     if len(counts) == 1:
         (mode,) = counts
         return f" in {mode} mode at every point"
-    return " (modes: " + ", ".join(f"{m} at {n} points" for m, n in sorted(counts.items())) + ")"
+    parts = [f"{m} at {n} point{'s' if n != 1 else ''}" for m, n in sorted(counts.items())]
+    return " (modes: " + ", ".join(parts) + ")"
 
 
 def sweep_figure(table, title: str):

@@ -180,4 +180,4 @@ def test_tyre_sweep_title_names_the_contact_mode_used(tmp_path, monkeypatch):
 
 def test_contact_mode_text():
     assert contact_modes(pd.Series(["rigid"] * 5)) == " in rigid mode at every point"
-    assert contact_modes(pd.Series(["rigid", "elastic", "elastic"])) == " (modes: elastic at 2 points, rigid at 1 points)"
+    assert contact_modes(pd.Series(["rigid", "elastic", "elastic"])) == " (modes: elastic at 2 points, rigid at 1 point)"

@@ -100,8 +100,7 @@ def test_time_history_gear_axis_has_integer_ticks():
     ticks = [v for v in gear_ax.get_yticks() if lo <= v <= hi]
     assert ticks == [1.0, 2.0, 3.0, 4.0]
     assert all(line.get_drawstyle() == "steps-post" for line in gear_ax.lines)
-    speed_ticks = fig.axes[0].get_yticks()
-    assert not all(v == round(v) for v in np.diff(speed_ticks) / 7.0)  # a continuous channel keeps its own
+    assert all(line.get_drawstyle() == "default" for line in fig.axes[0].lines)  # speed: continuous
 
 
 def test_force_slip_legend_has_one_entry_per_case_and_the_line_styles():

@@ -75,6 +75,20 @@ def parse_angles(text: str) -> list[float]:
     return values
 
 
+def contact_modes(modes) -> str:
+    """The contact modes the sweep actually used, for the title: the elastic tyre model runs
+    in rigid mode where the soil yields before the tyre deflects (loam at the appendix A
+    pressures, docs/soils.md), which the title must say."""
+    counts = {m: int(n) for m, n in modes.value_counts().items()}
+    if not counts:
+        return ""
+    if len(counts) == 1:
+        (mode,) = counts
+        return f" in {mode} mode at every point"
+    parts = [f"{m} at {n} point{'s' if n != 1 else ''}" for m, n in sorted(counts.items())]
+    return " (modes: " + ", ".join(parts) + ")"
+
+
 def sweep_figure(table, title: str):
     """Forces [N], sinkage [cm] and drive torque [N m] versus slip [-], a line per slip angle."""
     import matplotlib
@@ -157,9 +171,10 @@ def register(app: typer.Typer) -> None:
         table = tyre_sweep(soil_from_config(soil_cfg), tyre, opts, load, slips, angles,
                            passes=passes, speed_mps=speed)
         csv_path = write_table(table, Path(out) / "tyre_sweep.csv")
-        model = "Wong-Reece rigid wheel" if wong_reece else ("rigid wheel" if rigid else
-                                                              "elastic tyre")
-        title = (f"{model} R = {tyre.radius:.3f} m, b = {tyre.width:.3f} m, "
+        model = "Wong-Reece rigid wheel" if wong_reece else ("Rigid wheel" if rigid else
+                                                              "Elastic tyre model")
+        modes = "" if (rigid or wong_reece) and set(table["mode"]) <= {"rigid"} else contact_modes(table["mode"])
+        title = (f"{model}{modes}: R = {tyre.radius:.3f} m, b = {tyre.width:.3f} m, "
                  f"p = {tyre.inflation_pressure / 1e5:.2f} bar on {soil_cfg.name}, "
                  f"load {load:g} N, pass {passes}")
         png_path = save_figure(sweep_figure(table, title), Path(out) / "tyre_sweep.png")

@@ -71,7 +71,7 @@ def resolved_document(study: PreparedStudy) -> dict[str, Any]:
         "metrics": list(s.metrics),
         "ratings": canonical(study.ratings),
         "figures": canonical(study.figures),
-        "output": {"format": s.output_format},
+        "output": {"format": s.output_format, "figure_format": s.figure_format},
         "cases": [
             {
                 "id": c.case_id,
@@ -130,10 +130,32 @@ def run_study(
         Render the figures.
     """
     run = RunDir(out)
-    run.root.mkdir(parents=True, exist_ok=True)
+    with run.lock():
+        return _run_locked(study, run, executor, force, progress, figures)
+
+
+def _same_study(old: Optional[dict], new: dict) -> bool:
+    """True when two resolved study documents describe the same study (creation time aside)."""
+    if not isinstance(old, dict):
+        return False
+    old, new = ({k: v for k, v in d.items() if k != "created_utc"} for d in (old, new))
+    return canonical(old) == canonical(new)
+
+
+def _previous_resolved(run: RunDir) -> Optional[dict]:
+    try:
+        return yaml.safe_load((run.root / RESOLVED).read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return None
+
+
+def _run_locked(study: PreparedStudy, run: RunDir, executor, force: bool, progress: bool,
+                figures: bool) -> StudyRun:
     run.remove_partial_files()
-    write_text(run.root / RESOLVED, yaml.safe_dump(resolved_document(study), sort_keys=False,
-                                                   allow_unicode=True))
+    text = yaml.safe_dump(resolved_document(study), sort_keys=False, allow_unicode=True)
+    if not _same_study(_previous_resolved(run), yaml.safe_load(text)):
+        run.remove_aggregates()  # tables and charts of another study: stale from now on
+    write_text(run.root / RESOLVED, text)
     outcomes: dict[str, CaseOutcome] = {}
     todo: list[CaseTask] = []
     by_id = {c.case_id: c for c in study.cases}
@@ -170,7 +192,8 @@ def run_study(
 
         result.figures, result.figure_errors = render_all(run, summary, ratings, study.ratings,
                                                           study.figures, _contexts(study),
-                                                          study.varied_keys, study.spec.name)
+                                                          study.varied_keys, study.spec.name,
+                                                          study.spec.figure_format)
         for msg in result.figure_errors:
             print(f"warning: {msg}", file=sys.stderr)
     return result

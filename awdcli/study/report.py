@@ -31,6 +31,9 @@ def read_summary(run_dir: str | Path) -> pd.DataFrame:
                 return pd.read_parquet(p) if p.suffix == ".parquet" else pd.read_csv(p)
             except Exception as exc:  # unreadable table
                 raise InputError(f"cannot read the summary: {exc}", file=p) from None
+    if (root / RESOLVED).exists():
+        raise InputError("the run has no summary yet: it was interrupted or is still running "
+                         "(run the study again to complete it)", file=root)
     raise InputError("not a run directory (no summary.parquet or summary.csv)", file=root)
 
 
@@ -70,14 +73,20 @@ def rerender(run_dir: str | Path) -> Report:
     doc = read_resolved(run_dir)
     summary = read_summary(run_dir)
     run = RunDir(run_dir)
+    with run.lock():
+        return _rerender_locked(run, doc, summary)
+
+
+def _rerender_locked(run: RunDir, doc: dict[str, Any], summary: pd.DataFrame) -> Report:
     ratings_spec = doc.get("ratings") or []
     ratings = ratings_table(summary, ratings_spec)
     write_table(ratings, run.root / "ratings.csv")
     contexts = {c["id"]: _context(c.get("metric_context")) for c in doc["cases"]}
     varied = list((doc.get("matrix") or {}).keys())
     name = (doc.get("study") or {}).get("name") or ""
+    figure_format = (doc.get("output") or {}).get("figure_format") or "png"
     figs, errors = render_all(run, summary, ratings, ratings_spec, doc.get("figures") or [], contexts, varied,
-                              name)
+                              name, figure_format)
     return Report(figs, errors, ratings)
 
 

@@ -16,14 +16,20 @@ CLI = "<command line>"
 SWEEP_HELP = """Run one tyre on a soil in steady state over slip and slip angle.
 
 The tyre comes from a vehicle (--vehicle, --axle) and any of --radius, --width, --pressure
-override it; --rigid uses the rigid-wheel model (--wong-reece with the Wong-Reece stress
-distribution). The load is held fixed; driven slips keep the tread speed at --speed, braked
-slips the hub speed. --pass 2 runs the wheel in the rut of an identical wheel ahead.
+override it. --rigid uses the rigid-wheel model: the undeflected tyre on the soil with the
+elastic rebound of the soil behind bottom dead centre (eq. 3.19, from the soil's Cb); add
+--no-rebound for the thesis's rigid wheel of eq. 3.11, whose contact ends at bottom dead
+centre. --wong-reece uses the Wong-Reece stress distribution with theta_m = (c1 + c2 i)
+theta_1 (c1, c2 from the soil file, or --c1, --c2). The load is held fixed; driven slips
+keep the tread speed at --speed, braked slips the hub speed. --pass 2 runs the wheel in the
+rut of an identical wheel ahead.
 
 Writes OUT/tyre_sweep.csv (one row per operating point: slip, slip_angle_deg, load_N,
 sinkage_m, Fx_N, Fy_N, Mz_Nm, drive_torque_Nm, rolling_resistance_N, mode, then the other
-model outputs) and OUT/tyre_sweep.png (forces, sinkage and drive torque versus slip).
---format json prints the same table on stdout.
+model outputs, and for reference Bekker's closed forms at the load: sinkage_eq312_m
+(eq. 3.12) and compaction_resistance_eq314_N (eq. 3.14 at that sinkage)) and
+OUT/tyre_sweep.png (forces, sinkage and drive torque versus slip). --format json prints the
+same table on stdout.
 
 Example: awdcli tyre sweep --vehicle defender110 --axle front --soil loam --load 6000 --slip -0.5:1:0.05 --slip-angle 0,2,5,10 --out runs/tyre
 """
@@ -122,8 +128,12 @@ def register(app: typer.Typer) -> None:
         radius: Optional[float] = typer.Option(None, "--radius", help="Free tyre radius [m] (overrides the vehicle)."),
         width: Optional[float] = typer.Option(None, "--width", help="Contact width [m] (overrides the vehicle)."),
         pressure: Optional[float] = typer.Option(None, "--pressure", help="Inflation pressure [bar] (overrides the vehicle)."),
-        rigid: bool = typer.Option(False, "--rigid", help="Rigid-wheel model instead of the elastic tyre."),
+        rigid: bool = typer.Option(False, "--rigid", help="Rigid-wheel model instead of the elastic tyre, with the soil's elastic rebound behind bottom dead centre (see --no-rebound)."),
+        no_rebound: bool = typer.Option(False, "--no-rebound", help="No elastic rebound: the contact ends at bottom dead centre (with --rigid the thesis's rigid wheel, eq. 3.11)."),
         wong_reece: bool = typer.Option(False, "--wong-reece", help="Rigid wheel with the Wong-Reece stress distribution."),
+        c1: Optional[float] = typer.Option(None, "--c1", help="Wong-Reece theta_m = (c1 + c2 i) theta_1: c1 [-] (default: the soil file's wong_reece_c1)."),
+        c2: Optional[float] = typer.Option(None, "--c2", help="Wong-Reece slip coefficient c2 [-] (default: the soil file's wong_reece_c2)."),
+        slip_sinkage_delta: Optional[float] = typer.Option(None, "--slip-sinkage-delta", help="Regulariser delta of the slip sinkage, eq. 3.48 [-] (default 0.25)."),
         slip: str = typer.Option("-0.5:1:0.05", "--slip", help="Slip range start:stop:step within [-1, 1]."),
         slip_angle: str = typer.Option("0", "--slip-angle", help="Slip angles [deg], comma list."),
         passes: int = typer.Option(1, "--pass", help="1: virgin soil, 2: in the rut of a wheel ahead."),
@@ -132,14 +142,27 @@ def register(app: typer.Typer) -> None:
         fmt: Format = typer.Option(Format.text, "--format", help="text or json (table on stdout)."),
     ) -> None:
         from awdcli.config import load_soil, load_vehicle
+        from awdcli.config.units import check_plausible
         from awdcli.outputs import save_figure, write_table
         from awdcli.terra import make_options, soil_from_config, tyre_from_config
         from awdcli.terra.sweep import tyre_sweep
 
         for name, val in (("load", load), ("radius", radius), ("width", width),
-                          ("pressure", pressure), ("speed", speed)):
+                          ("pressure", pressure), ("speed", speed),
+                          ("slip-sinkage-delta", slip_sinkage_delta)):
             if val is not None and not val > 0.0:
                 raise InputError(f"must be > 0, got {val:g}", file=CLI, field=name)
+        for name, val, quantity in (("pressure", pressure, "inflation_pressure_bar"),
+                                    ("radius", radius, "tyre_radius_m"),
+                                    ("width", width, "tyre_width_m")):
+            if val is not None:
+                try:
+                    check_plausible(val, quantity)
+                except ValueError as exc:
+                    raise InputError(str(exc), file=CLI, field=name) from None
+        for name, val in (("c1", c1), ("c2", c2)):
+            if val is not None and not 0.0 <= val <= 1.0:
+                raise InputError(f"must lie in [0, 1], got {val:g}", file=CLI, field=name)
         if passes not in (1, 2):
             raise InputError(f"must be 1 or 2, got {passes}", file=CLI, field="pass")
         slips = parse_slip_range(slip)
@@ -153,12 +176,20 @@ def register(app: typer.Typer) -> None:
             tyre = tyre._replace(width=width)
         if pressure is not None:
             tyre = tyre._replace(inflation_pressure=pressure * 1e5)
-        opts = make_options(rigid=rigid or wong_reece, wong_reece=wong_reece)
+        extra = {} if slip_sinkage_delta is None else {"slip_sinkage_delta": slip_sinkage_delta}
+        opts = make_options(rigid=rigid or wong_reece, wong_reece=wong_reece,
+                            c1=soil_cfg.wong_reece_c1 if c1 is None else c1,
+                            c2=soil_cfg.wong_reece_c2 if c2 is None else c2,
+                            rebound=not no_rebound, **extra)
         table = tyre_sweep(soil_from_config(soil_cfg), tyre, opts, load, slips, angles,
                            passes=passes, speed_mps=speed)
         csv_path = write_table(table, Path(out) / "tyre_sweep.csv")
-        model = "Wong-Reece rigid wheel" if wong_reece else ("rigid wheel" if rigid else
-                                                              "elastic tyre")
+        if wong_reece:
+            model = f"Wong-Reece rigid wheel (c1 = {opts.c1:g}, c2 = {opts.c2:g})"
+        elif rigid:
+            model = "rigid wheel, no rebound" if no_rebound else "rigid wheel"
+        else:
+            model = "elastic tyre, no rebound" if no_rebound else "elastic tyre"
         title = (f"{model} R = {tyre.radius:.3f} m, b = {tyre.width:.3f} m, "
                  f"p = {tyre.inflation_pressure / 1e5:.2f} bar on {soil_cfg.name}, "
                  f"load {load:g} N, pass {passes}")

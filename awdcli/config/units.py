@@ -57,3 +57,26 @@ def per_m_power_to_per_cm_power(value: float, power: float) -> float:
         Modulus [N/cm^power].
     """
     return value / 100.0**power
+
+
+#: Plausible magnitudes [low, high] of quantities given in thesis units in files and on the
+#: command line.  A value outside its range is most likely typed in another unit (190000
+#: for 1.9 bar, in Pa; 0.38 for a radius of 38 cm, in m) and is rejected with the expected
+#: unit named.
+PLAUSIBLE_RANGES = {
+    "inflation_pressure_bar": (0.2, 10.0, "bar"),
+    "tyre_radius_cm": (10.0, 200.0, "cm"),
+    "tyre_width_cm": (2.0, 200.0, "cm"),
+    "tyre_radius_m": (0.1, 2.0, "m"),
+    "tyre_width_m": (0.02, 2.0, "m"),
+    "soil_density_g_per_cm3": (0.3, 3.0, "g/cm^3"),
+}
+
+
+def check_plausible(value: float, quantity: str) -> None:
+    """Raise ``ValueError`` naming the expected unit when ``value`` lies outside the plausible
+    range of ``quantity`` (a key of :data:`PLAUSIBLE_RANGES`)."""
+    low, high, unit = PLAUSIBLE_RANGES[quantity]
+    if not (low <= value <= high):
+        raise ValueError(f"{value:g} is not a plausible value in {unit}: expected "
+                         f"{low:g}-{high:g} {unit} (is it given in another unit?)")

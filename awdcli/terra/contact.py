@@ -40,8 +40,12 @@ Readings and choices
 --------------------
 * rigid wheel (3.11-3.16, ``TerraOptions.rigid``): the same integrals with no deflection
   (``f = 0``, ``Rs = R``): vertical force eq. 3.11, compaction resistance eq. 3.13,
-  circumferential and horizontal force eq. 3.15-3.16, with the elastic rebound behind the
-  bottom (eq. 3.19) unless ``C_B`` is taken very large.
+  circumferential and horizontal force eq. 3.15-3.16.  By default the soil rebounds
+  elastically behind the bottom (eq. 3.19, an elastic zone eq. 3.11 does not have), which
+  carries part of the load and makes the wheel sink less; ``TerraOptions.rebound = False``
+  ends the contact at bottom dead centre: the thesis's rigid wheel of eq. 3.11-3.16 (loam,
+  0.76 x 0.25 m wheel, 6 kN: 4.50 cm with the rebound, 5.36 cm without, 4.92 cm by the
+  series approximation eq. 3.12).
 * eq. 3.46-3.47: the lever arm ``h(theta)`` is the longitudinal position ``x = Rs cos(theta)``
   of the contact element relative to the vertical through the hub, so ``Mz`` is the moment
   of the lateral shear about the point where ``Fx`` and ``Fy`` act (below the hub).  On soft
@@ -93,14 +97,12 @@ import numpy as np
 
 from awdcli.terra import columns as C
 from awdcli.terra.slip import slip_state
-from awdcli.terra.soil import _shear_factor, bekker_modulus, loading_pressure, plastic_shift
+from awdcli.terra.soil import _shear_factor, loading_pressure, plastic_shift, sinkage_modulus
 from awdcli.terra.params import N_WARM, WARM_ON, WARM_S, WARM_SLOPE, WARM_VALID
 from awdcli.terra.tyre_law import radial_stiffness, tyre_deflection, tyre_force_cz
 from awdcli.terra.wong_reece import wong_reece_load, wong_reece_position
 
 _HALF_PI = 0.5 * math.pi
-#: keeps the slip sinkage of eq. 3.48 finite at |i| = 1 [-]
-SLIP_SINKAGE_DELTA = 0.25
 _MAX_ITER = 80
 #: Newton steps of a warm start before the regula falsi takes over
 _WARM_STEPS = 3
@@ -180,11 +182,13 @@ def _contour_point(zone, t, w, th_in, th_out, rs, sin_in, zel, k, n, cb, z_r, p_
 
 
 @numba.njit(cache=True)
-def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, nodes, weights, acc):
+def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights,
+                    acc):
     """Soil reaction of the contact for the sinkage ``s`` [m] below the rut bottom ``z_r`` [m].
 
     ``hr`` [m] hub penetration below the rut bottom, ``radius``, ``width`` [m], ``k``
-    [N/m^(n+2)], ``n`` [-], ``cb`` [N/m^3], ``p_pre`` [Pa], ``z_shift`` [m].  Fills ``acc``
+    [N/m^(n+2)], ``n`` [-], ``cb`` [N/m^3], ``p_pre`` [Pa], ``z_shift`` [m]; ``rebound``
+    False ends the contact at the bottom (no elastic zone, ``z_el = 0``).  Fills ``acc``
     with the vertical force [N], the compaction resistance [N], the substitution radius [m],
     the entry and exit angles [rad], the peak pressure [Pa] and the elastic rebound [m].
     When ``acc`` is a :func:`_scratch` array, the contour nodes (angle, weight, sine,
@@ -207,6 +211,8 @@ def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, nodes, 
     zel = pmax / cb  # eq. 3.19 / 3.21
     if zel > s:
         zel = s
+    if not rebound:
+        zel = 0.0  # eq. 3.11: no rebound, the contact ends at bottom dead centre
     sin_out = 1.0 - zel / rs
     th_out = math.pi - math.asin(sin_out)  # eq. 3.27
     fz = 0.0
@@ -247,7 +253,7 @@ def _ab_factor(g: float, g_kept: float) -> float:
 
 @numba.njit(cache=True)
 def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, tol, radius,
-              width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, nodes, weights, acc):
+              width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights, acc):
     """Root s in (s_lo, s_hi] of g(s), bracketed by g(s_lo) = g_lo < 0 < g_hi = g(s_hi).
 
     Bracketed regula falsi with the Anderson-Bjoerck modification;
@@ -277,12 +283,12 @@ def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, to
             q = 0.5 * (q_lo + q_hi)
         s = s_max * q ** inv_n
         if target_kind == 0:
-            _soil_integrals(s, hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift, nodes,
-                            weights, acc)
+            _soil_integrals(s, hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound,
+                            nodes, weights, acc)
             g = acc[_A_FZ] - tyre_force_cz(hr_or_f - s, cz, tyre.a2, tyre.b2)
         else:
             _soil_integrals(s, s + hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift,
-                            nodes, weights, acc)
+                            rebound, nodes, weights, acc)
             g = acc[_A_FZ] - fz_target
         sa = sb
         ga = gb
@@ -314,7 +320,7 @@ def _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc
     """g(s) = Fz_soil(s; hr) - F_tyre(hr - s) [N] of the position-driven equilibrium; fills
     ``acc`` with the soil integrals at ``s``."""
     _soil_integrals(s, hr, radius, tyre.width, k, soil.n, soil.cb, z_r, p_pre, z_shift,
-                    opts.nodes, opts.weights, acc)
+                    opts.rebound, opts.nodes, opts.weights, acc)
     return acc[_A_FZ] - tyre_force_cz(hr - s, cz, tyre.a2, tyre.b2)
 
 
@@ -385,8 +391,8 @@ def _position_sinkage(hr, radius, tyre, k, soil, z_r, p_pre, z_shift, opts, acc,
             s = hr
         if g_hi > 0.0:
             s, _, sl = _illinois(0, hr, 0.0, hr, s_lo, g_lo, s_hi, g_hi, tol, radius, width,
-                                 tyre, cz, k, n, soil.cb, z_r, p_pre, z_shift, opts.nodes,
-                                 opts.weights, acc)
+                                 tyre, cz, k, n, soil.cb, z_r, p_pre, z_shift, opts.rebound,
+                                 opts.nodes, opts.weights, acc)
             if sl > 0.0:
                 slope = sl
         else:
@@ -438,7 +444,7 @@ def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f
     width = tyre.width
     if not acc_valid:
         _soil_integrals(s, hr, tyre.radius, width, k, soil.n, soil.cb, z_r, p_pre, z_shift,
-                        nodes, weights, acc)
+                        opts.rebound, nodes, weights, acc)
     fz_static = acc[_A_FZ]
     fre = acc[_A_FRE]
     rs = acc[_A_RS]
@@ -513,7 +519,7 @@ def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f
     f_rs = 0.0
     if opts.slip_sinkage and tyre.lug_height > 0.0:
         ai = abs(i)
-        z_s = (1.0 - eps_p) * tyre.lug_height * ai / (1.0 - ai + SLIP_SINKAGE_DELTA)  # eq. 3.48
+        z_s = (1.0 - eps_p) * tyre.lug_height * ai / (1.0 - ai + opts.slip_sinkage_delta)  # eq. 3.48
         # depth on the plastic branch the soil follows (shifted in a rut, eq. 3.31)
         zp = z0 - z_shift
         if zp < 0.0:
@@ -595,7 +601,8 @@ def _no_contact(rut_depth, rut_pressure, rut_passes, vx, vy, omega, tyre, opts, 
 def _rut_terms(rut_depth, rut_pressure, soil, tyre, opts):
     """Bekker modulus k [N/m^(n+2)], rut bottom [m], pre-compaction pressure [Pa] and plastic
     shift [m] for the rut (depth [m], pressure [Pa]) left by the wheel ahead (eq. 3.20-3.21)."""
-    k = bekker_modulus(tyre.width, soil.kc, soil.kphi)  # eq. 3.1
+    k = sinkage_modulus(tyre.width, soil.sinkage_law, soil.kc, soil.kphi, soil.k1, soil.k2,
+                        soil.n)  # eq. 3.1 (or Reece)
     if opts.multipass and rut_depth > 0.0:
         z_r = rut_depth
         p_pre = rut_pressure if rut_pressure > 0.0 else 0.0
@@ -693,7 +700,7 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
         s_hi = s_cap
     for _ in range(60):
         _soil_integrals(s_hi, s_hi + f, radius, tyre.width, k, n, soil.cb, z_r, p_pre,
-                        z_shift, opts.nodes, opts.weights, acc)
+                        z_shift, opts.rebound, opts.nodes, opts.weights, acc)
         if acc[_A_FZ] >= fz_n or s_hi >= s_cap:
             break
         s_hi = min(2.0 * s_hi + 1e-6, s_cap)
@@ -703,6 +710,6 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
     else:
         s, _, _ = _illinois(1, f, fz_n, s_hi, 0.0, -fz_n, s_hi, g_hi, 1e-7 * fz_n, radius,
                             tyre.width, tyre, 0.0, k, n, soil.cb, z_r, p_pre, z_shift,
-                            opts.nodes, opts.weights, acc)
+                            opts.rebound, opts.nodes, opts.weights, acc)
     _finish(0.0, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa,
             rut_passes, s, s + f, f, soil, tyre, opts, k, z_r, p_pre, z_shift, acc, True, out)

@@ -36,7 +36,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from awdcli.terra.soil import SHEAR_JANOSI_HANAMOTO, SHEAR_WONG_HUMPED
+from awdcli.terra.soil import (SHEAR_JANOSI_HANAMOTO, SHEAR_WONG_HUMPED, SINKAGE_BEKKER,
+                               SINKAGE_REECE, sinkage_modulus)
 
 
 class SoilParams(NamedTuple):
@@ -58,6 +59,9 @@ class SoilParams(NamedTuple):
     rolling_resistance_correction: float = 0.0  #: extra rolling resistance F_Rc / F_z [-]
     shearing_offset: float = 0.0  #: declared data, not applied [m]
     density: float = 2000.0     #: bulk density [kg/m^3]
+    sinkage_law: int = SINKAGE_BEKKER  #: 0 Bekker (eq. 3.1), 1 Reece (k1 + k2 b)(z/b)^n
+    k1: float = 0.0             #: Reece k1 [Pa] (law 1)
+    k2: float = 0.0             #: Reece k2 [N/m^3] (law 1)
 
 
 class TyreParams(NamedTuple):
@@ -91,6 +95,8 @@ WARM_SLOPE = 3
 N_WARM = 4
 #: Rows of :data:`TerraOptions.warm` made by :func:`make_options` (the four wheels).
 N_WARM_SLOTS = 4
+#: default regulariser delta of the slip sinkage, eq. 3.48 (keeps z_s finite at |i| = 1) [-]
+SLIP_SINKAGE_DELTA = 0.25
 
 
 class TerraOptions(NamedTuple):
@@ -112,6 +118,8 @@ class TerraOptions(NamedTuple):
     nodes: np.ndarray = np.zeros(0)    #: Gauss-Legendre nodes on [0, 1]
     weights: np.ndarray = np.zeros(0)  #: Gauss-Legendre weights on [0, 1]
     warm: np.ndarray = np.zeros((0, N_WARM))  #: warm-start scratch, one row per wheel
+    rebound: bool = True        #: elastic rebound behind the bottom (eq. 3.19, 3.27-3.28); False: the contact ends at bottom dead centre (the thesis's rigid wheel, eq. 3.11)
+    slip_sinkage_delta: float = SLIP_SINKAGE_DELTA  #: regulariser delta of eq. 3.48 [-]
 
 
 def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -124,15 +132,27 @@ def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
 
 def make_options(rigid: bool = False, wong_reece: bool = False, c1: float = 0.43,
                  c2: float = 0.32, multipass: bool = True, slip_sinkage: bool = True,
-                 v_eps: float = 0.05, quadrature_points: int = 12) -> TerraOptions:
+                 v_eps: float = 0.05, quadrature_points: int = 12, rebound: bool = True,
+                 slip_sinkage_delta: float = SLIP_SINKAGE_DELTA) -> TerraOptions:
     """Build :class:`TerraOptions` with ``quadrature_points`` Gauss points per contact zone.
 
     ``c1``, ``c2`` [-] the Wong-Reece coefficients of theta_m = (c1 + c2 i) theta_1;
-    ``v_eps`` [m/s] the speed regularisation at standstill.
+    ``v_eps`` [m/s] the speed regularisation at standstill; ``rebound`` False ends the
+    contact at bottom dead centre (no elastic zone behind it; with ``rigid`` the thesis's
+    rigid wheel of eq. 3.11); ``slip_sinkage_delta`` [-] the regulariser of eq. 3.48
+    (``z_s = (1 - eps_p) h_L |i| / (1 - |i| + delta)``, > 0).
     """
+    if not (slip_sinkage_delta > 0.0 and math.isfinite(slip_sinkage_delta)):
+        raise ValueError(f"slip_sinkage_delta must be > 0, got {slip_sinkage_delta}")
+    for name, val in (("c1", c1), ("c2", c2)):
+        if not (0.0 <= val <= 1.0):
+            raise ValueError(f"{name} must lie in [0, 1], got {val}")
     x, w = gauss_nodes(quadrature_points)
-    return TerraOptions(bool(rigid), bool(wong_reece), float(c1), float(c2), bool(multipass),
-                        bool(slip_sinkage), float(v_eps), x, w, np.zeros((N_WARM_SLOTS, N_WARM)))
+    return TerraOptions(rigid=bool(rigid), wong_reece=bool(wong_reece), c1=float(c1),
+                        c2=float(c2), multipass=bool(multipass), slip_sinkage=bool(slip_sinkage),
+                        v_eps=float(v_eps), nodes=x, weights=w,
+                        warm=np.zeros((N_WARM_SLOTS, N_WARM)), rebound=bool(rebound),
+                        slip_sinkage_delta=float(slip_sinkage_delta))
 
 
 # --------------------------------------------------------------------------- from_config
@@ -141,16 +161,18 @@ def soil_from_config(soil: Any) -> SoilParams:
     """Build :class:`SoilParams` [SI] from a :class:`awdcli.config.schemas.soil.SoilConfig`.
 
     The humped-law constants default to ``K_w = K`` [m] and ``K_r = 0.5`` [-] when the soil
-    file does not give them (they are used only with ``shear_law: wong``).
+    file does not give them (they are used only with ``shear_law: wong``).  A soil with
+    ``pressure_sinkage_law: reece`` carries ``k1`` [Pa] and ``k2`` [N/m^3] (``kc = kphi = 0``).
     """
     law = SHEAR_WONG_HUMPED if soil.shear_law == "wong" else SHEAR_JANOSI_HANAMOTO
     k_shear = float(soil.shear_modulus_m)
     kw = soil.wong_K_w_m if soil.wong_K_w_m is not None else k_shear
     kr = soil.wong_K_r if soil.wong_K_r is not None else 0.5
+    reece = getattr(soil, "pressure_sinkage_law", "bekker") == "reece"
     return SoilParams(
         n=float(soil.n),
-        kc=float(soil.kc_SI),
-        kphi=float(soil.kphi_SI),
+        kc=0.0 if reece else float(soil.kc_SI),
+        kphi=0.0 if reece else float(soil.kphi_SI),
         c=float(soil.cohesion_Pa),
         phi=float(soil.friction_angle_rad),
         k_shear=k_shear,
@@ -165,6 +187,9 @@ def soil_from_config(soil: Any) -> SoilParams:
                                        if soil.rolling_resistance_correction_mode == "additive" else 0.0),
         shearing_offset=float(soil.shearing_offset_m),
         density=float(soil.density_kg_per_m3),
+        sinkage_law=SINKAGE_REECE if reece else SINKAGE_BEKKER,
+        k1=float(soil.reece_k1_Pa) if reece else 0.0,
+        k2=float(soil.reece_k2_N_per_m3) if reece else 0.0,
     )
 
 
@@ -207,9 +232,16 @@ def options_from_config(block: Any = None, **overrides: Any) -> TerraOptions:
     kw: dict[str, Any] = {}
     if block is not None:
         for name in ("rigid", "wong_reece", "c1", "c2", "multipass", "slip_sinkage", "v_eps",
-                     "quadrature_points"):
+                     "quadrature_points", "rebound", "slip_sinkage_delta"):
             val = block.get(name) if isinstance(block, dict) else getattr(block, name, None)
             if val is not None:
                 kw[name] = val
     kw.update(overrides)
     return make_options(**kw)
+
+
+def soil_modulus(soil: SoilParams, width: float) -> float:
+    """Modulus k [N/m^(n+2)] of p = k z^n of ``soil`` under a tyre of width ``width`` [m]
+    (eq. 3.1 or Reece's law, :func:`awdcli.terra.soil.sinkage_modulus`)."""
+    return float(sinkage_modulus(float(width), int(soil.sinkage_law), soil.kc, soil.kphi,
+                                 soil.k1, soil.k2, soil.n))

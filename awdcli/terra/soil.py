@@ -30,6 +30,9 @@ import numpy as np
 #: shear law selectors (``SoilParams.shear_law``)
 SHEAR_JANOSI_HANAMOTO = 0
 SHEAR_WONG_HUMPED = 1
+#: pressure-sinkage law selectors (``SoilParams.sinkage_law``)
+SINKAGE_BEKKER = 0
+SINKAGE_REECE = 1
 
 _E_FACTOR = 1.0 - math.exp(-1.0)
 
@@ -37,6 +40,20 @@ _E_FACTOR = 1.0 - math.exp(-1.0)
 @numba.njit(cache=True)
 def bekker_modulus(b: float, kc: float, kphi: float) -> float:
     """Combined Bekker modulus ``k = kc/b + kphi`` [N/m^(n+2)] for a plate/tyre of width ``b`` [m]."""
+    return kc / b + kphi  # eq. 3.1
+
+
+@numba.njit(cache=True)
+def sinkage_modulus(b: float, law: int, kc: float, kphi: float, k1: float, k2: float,
+                    n: float) -> float:
+    """Modulus k [N/m^(n+2)] of p = k z^n for a plate/tyre of width ``b`` [m].
+
+    ``law`` :data:`SINKAGE_BEKKER`: ``k = kc/b + kphi`` (eq. 3.1; ``kc`` [N/m^(n+1)], ``kphi``
+    [N/m^(n+2)]); :data:`SINKAGE_REECE`: Reece's ``p = (k1 + k2 b) (z/b)^n``, so
+    ``k = (k1 + k2 b) / b^n`` (``k1`` [Pa], ``k2`` [N/m^3]).
+    """
+    if law == SINKAGE_REECE:
+        return (k1 + k2 * b) / b ** n  # Reece (1965)
     return kc / b + kphi  # eq. 3.1
 
 

@@ -12,7 +12,8 @@ import pandas as pd
 
 from awdcli.terra import columns as C
 from awdcli.terra.evaluate import evaluate_load, operating_point
-from awdcli.terra.params import SoilParams, TerraOptions, TyreParams
+from awdcli.terra.params import SoilParams, TerraOptions, TyreParams, soil_modulus
+from awdcli.terra.rigid import bekker_compaction_resistance, bekker_rigid_sinkage
 
 MODE_NAMES = {C.MODE_AIR: "air", C.MODE_RIGID: "rigid", C.MODE_ELASTIC: "elastic"}
 
@@ -82,4 +83,17 @@ def tyre_sweep(soil: SoilParams, tyre: TyreParams, opts: TerraOptions, load_n: f
             continue
         data[name] = outs[:, col]
     data["slip_angle_rad"] = np.radians(data["slip_angle_deg"])
+    z312, fr314 = bekker_closed_forms(soil, tyre, load_n)
+    data["sinkage_eq312_m"] = [z312] * len(rows)
+    data["compaction_resistance_eq314_N"] = [fr314] * len(rows)
     return pd.DataFrame(data)
+
+
+def bekker_closed_forms(soil: SoilParams, tyre: TyreParams, load_n: float) -> tuple[float, float]:
+    """Bekker's rigid-wheel closed forms for reference: sinkage [m] (eq. 3.12) of the
+    undeflected tyre under ``load_n`` [N] on virgin soil, and the compaction resistance [N]
+    (eq. 3.14) at that sinkage; with the soil's modulus k = kc/b + kphi (or Reece's)."""
+    k = soil_modulus(soil, tyre.width)
+    # kc = 0, kphi = k: the closed forms take k = kc/b + kphi
+    z = float(bekker_rigid_sinkage(load_n, 2.0 * tyre.radius, tyre.width, 0.0, k, soil.n))
+    return z, float(bekker_compaction_resistance(z, tyre.width, 0.0, k, soil.n))

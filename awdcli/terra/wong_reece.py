@@ -30,7 +30,7 @@ import numba
 
 from awdcli.terra import columns as C
 from awdcli.terra.slip import slip_state
-from awdcli.terra.soil import bekker_modulus, signed_shear
+from awdcli.terra.soil import signed_shear, sinkage_modulus
 
 
 @numba.njit(cache=True)
@@ -143,7 +143,8 @@ def _state(vx, omega, tyre, opts):
 def wong_reece_position(pen_m, pen_rate_mps, vx_mps, omega_radps, soil, tyre, opts, out):
     """Wong-Reece rigid wheel with the hub penetration ``pen_m`` [m] given; fills ``out``."""
     direction, i, fade = _state(vx_mps, omega_radps, tyre, opts)
-    k = bekker_modulus(tyre.width, soil.kc, soil.kphi)  # eq. 3.1
+    k = sinkage_modulus(tyre.width, soil.sinkage_law, soil.kc, soil.kphi, soil.k1, soil.k2,
+                        soil.n)  # eq. 3.1 (or Reece)
     theta1 = math.acos(1.0 - min(pen_m, tyre.radius) / tyre.radius)  # contact angle, eq. 3.11
     w, dp, tq, th, rr, pk = _integrals(theta1, i, k, soil, tyre, opts)
     _fill(theta1, w, dp, tq, th, rr, pk, i, direction, fade, soil.damping * pen_rate_mps,
@@ -155,7 +156,8 @@ def wong_reece_position(pen_m, pen_rate_mps, vx_mps, omega_radps, soil, tyre, op
 def wong_reece_load(fz_n, vx_mps, omega_radps, soil, tyre, opts, out):
     """Wong-Reece rigid wheel under the vertical load ``fz_n`` [N]; fills ``out``."""
     direction, i, fade = _state(vx_mps, omega_radps, tyre, opts)
-    k = bekker_modulus(tyre.width, soil.kc, soil.kphi)  # eq. 3.1
+    k = sinkage_modulus(tyre.width, soil.sinkage_law, soil.kc, soil.kphi, soil.k1, soil.k2,
+                        soil.n)  # eq. 3.1 (or Reece)
     lo = 0.0
     g_lo = -fz_n
     hi = 0.5 * math.pi * 0.95

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Optional
 
-from pydantic import Field, computed_field, model_validator
+from pydantic import Field, computed_field, field_validator, model_validator
 
 from awdcli.config.schemas.base import (
     Finite,
@@ -28,7 +28,7 @@ from awdcli.config.schemas.base import (
     PositiveInt,
     check_table,
 )
-from awdcli.config.units import BAR, CM, DEG, KMH, KN_PER_M, LB, MM, RPM
+from awdcli.config.units import BAR, CM, DEG, KMH, KN_PER_M, LB, MM, RPM, check_plausible
 
 WHEELS = ("FL", "FR", "RL", "RR")
 SHAFTS = ("gb_to_centre", "front_prop", "rear_prop", "axle_FL", "axle_FR", "axle_RL", "axle_RR")
@@ -260,6 +260,24 @@ class TyreConfig(Model):
     lambda_2: Positive = Field(1.0, description="rill approach lambda at twice the nominal load [-]")
     inflation_pressure_front_bar: Positive = Field(description="front inflation pressure [bar]")
     inflation_pressure_rear_bar: Positive = Field(description="rear inflation pressure [bar]")
+
+    @field_validator("max_pressure_bar", "inflation_pressure_front_bar", "inflation_pressure_rear_bar")
+    @classmethod
+    def _plausible_pressure(cls, v: float) -> float:
+        check_plausible(v, "inflation_pressure_bar")
+        return v
+
+    @field_validator("free_radius_cm", "dynamic_radius_cm")
+    @classmethod
+    def _plausible_radius(cls, v: float) -> float:
+        check_plausible(v, "tyre_radius_cm")
+        return v
+
+    @field_validator("width_cm", "contact_width_cm")
+    @classmethod
+    def _plausible_width(cls, v: float) -> float:
+        check_plausible(v, "tyre_width_cm")
+        return v
 
     @model_validator(mode="after")
     def _checks(self) -> "TyreConfig":

@@ -19,7 +19,9 @@ The tyre comes from a vehicle (--vehicle, --axle) and any of --radius, --width, 
 override it. --rigid uses the rigid-wheel model: the undeflected tyre on the soil with the
 elastic rebound of the soil behind bottom dead centre (eq. 3.19, from the soil's Cb); add
 --no-rebound for the thesis's rigid wheel of eq. 3.11, whose contact ends at bottom dead
-centre. --wong-reece uses the Wong-Reece stress distribution with theta_m = (c1 + c2 i)
+centre. --soft-soil-mode switch applies the rigid/elastic switch of thesis 3.2.3 to the
+elastic tyre (rigid rim where the rigid-wheel ground pressure is below inflation plus
+carcass pressure), --curved-contact the curved-contact correction of its reaction. --wong-reece uses the Wong-Reece stress distribution with theta_m = (c1 + c2 i)
 theta_1 (c1, c2 from the soil file, or --c1, --c2). The load is held fixed; driven slips
 keep the tread speed at --speed, braked slips the hub speed. --pass 2 runs the wheel in the
 rut of an identical wheel ahead.
@@ -38,6 +40,11 @@ Example: awdcli tyre sweep --vehicle defender110 --axle front --soil loam --load
 class Axle(str, Enum):
     front = "front"
     rear = "rear"
+
+
+class SoftSoilMode(str, Enum):
+    elastic = "elastic"
+    switch = "switch"
 
 
 class Format(str, Enum):
@@ -133,6 +140,8 @@ def register(app: typer.Typer) -> None:
         wong_reece: bool = typer.Option(False, "--wong-reece", help="Rigid wheel with the Wong-Reece stress distribution."),
         c1: Optional[float] = typer.Option(None, "--c1", help="Wong-Reece theta_m = (c1 + c2 i) theta_1: c1 [-] (default: the soil file's wong_reece_c1)."),
         c2: Optional[float] = typer.Option(None, "--c2", help="Wong-Reece slip coefficient c2 [-] (default: the soil file's wong_reece_c2)."),
+        soft_soil_mode: Optional[SoftSoilMode] = typer.Option(None, "--soft-soil-mode", help="Elastic tyre on soft soil: elastic (always deflects), or switch (rigid/elastic switch of thesis 3.2.3); default: the vehicle's tyre.soft_soil_mode."),
+        curved_contact: Optional[bool] = typer.Option(None, "--curved-contact/--flat-contact", help="Curved-contact correction of the tyre reaction (3.2.3.2); default: the vehicle's tyre.curved_contact_correction."),
         slip_sinkage_delta: Optional[float] = typer.Option(None, "--slip-sinkage-delta", help="Regulariser delta of the slip sinkage, eq. 3.48 [-] (default 0.25)."),
         slip: str = typer.Option("-0.5:1:0.05", "--slip", help="Slip range start:stop:step within [-1, 1]."),
         slip_angle: str = typer.Option("0", "--slip-angle", help="Slip angles [deg], comma list."),
@@ -180,7 +189,12 @@ def register(app: typer.Typer) -> None:
         opts = make_options(rigid=rigid or wong_reece, wong_reece=wong_reece,
                             c1=soil_cfg.wong_reece_c1 if c1 is None else c1,
                             c2=soil_cfg.wong_reece_c2 if c2 is None else c2,
-                            rebound=not no_rebound, **extra)
+                            rebound=not no_rebound,
+                            mode_switch=(veh.tyre.soft_soil_mode if soft_soil_mode is None
+                                         else soft_soil_mode.value) == "switch",
+                            curved_contact=(veh.tyre.curved_contact_correction
+                                            if curved_contact is None else curved_contact),
+                            **extra)
         table = tyre_sweep(soil_from_config(soil_cfg), tyre, opts, load, slips, angles,
                            passes=passes, speed_mps=speed)
         csv_path = write_table(table, Path(out) / "tyre_sweep.csv")
@@ -189,7 +203,9 @@ def register(app: typer.Typer) -> None:
         elif rigid:
             model = "rigid wheel, no rebound" if no_rebound else "rigid wheel"
         else:
-            model = "elastic tyre, no rebound" if no_rebound else "elastic tyre"
+            model = "elastic tyre" + (" (rigid/elastic switch)" if opts.mode_switch else "") + (
+                ", curved contact" if opts.curved_contact else "") + (
+                ", no rebound" if no_rebound else "")
         title = (f"{model} R = {tyre.radius:.3f} m, b = {tyre.width:.3f} m, "
                  f"p = {tyre.inflation_pressure / 1e5:.2f} bar on {soil_cfg.name}, "
                  f"load {load:g} N, pass {passes}")

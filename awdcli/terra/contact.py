@@ -53,8 +53,10 @@ Readings and choices
   there; on firm ground the lateral shear builds towards the rear and ``Mz`` aligns.
 * eq. 3.48 (slip sinkage) is read as ``z_s = (1 - eps_p) h_L |i| / (1 - |i| + delta)``: the
   negative tread share ``1 - eps_p`` transports soil out of the contact in proportion to
-  the slip velocity over the travel speed; ``delta = 0.25`` keeps it finite at |i| = 1
-  (reference tyre: 0.1 cm at i = 0.5, 0.6 cm at i = 1).  The extra
+  the slip velocity over the travel speed; the regulariser ``delta``
+  (``TerraOptions.slip_sinkage_delta``, default 0.25) keeps it finite at |i| = 1 (reference
+  tyre: 0.1 cm at i = 0.5, 0.6 cm at i = 1); it removes 56 % of the unregularised z_s at
+  i = 0.8 and 71 % at i = 0.9 (its effect on the maximum pull: docs/soils.md).  The extra
   compaction is added to the external rolling resistance (eq. 3.14 over the increment,
   taken on the plastic branch the soil follows: in a rut the branch shifted by the
   pre-compaction, eq. 3.31, so that a following wheel does not pay again for the depth the
@@ -70,12 +72,16 @@ Readings and choices
 * internal (flexing) rolling resistance ``F_Ri = k_i F_z f / R`` (k_i in ``TyreParams``).
 * the vertical force is the normal pressure only (eq. 3.29); soil damping ``b dh/dt`` is
   added (eq. 4.20) and the total is clipped at zero (soil cannot pull).
-* mode (diagnostic): elastic when the peak ground pressure a rigid wheel would exert at the
-  same load (eq. 3.12 with eq. 3.1) exceeds the inflation pressure (Bekker / Wong and
-  Preston-Thomas criterion), rigid otherwise.  The equilibrium itself does not switch: the
-  tyre deflects by its load-deflection law in both modes, so forces stay continuous.
-* the tyre force is the hard-surface law at the bottom deflection f; the correction of the
-  tyre reaction for the curved soft-soil contact mentioned in 3.2.3.2 is not applied.
+* mode: elastic when the peak ground pressure a rigid wheel would exert at the same load
+  (eq. 3.12 with eq. 3.1) exceeds inflation plus carcass pressure (Bekker's criterion,
+  3.2.3; :mod:`awdcli.terra.tyre_mode`), rigid otherwise.  By default
+  (``TerraOptions.mode_switch`` False) the mode is a diagnostic and the tyre deflects by its
+  load-deflection law in both modes; with ``mode_switch`` the tyre's deflection is weighted
+  by the elastic weight of the mode blend (a rigid rim below the band, the full deflection
+  above it, continuous in between).
+* the tyre force is the hard-surface law at the bottom deflection f; with
+  ``TerraOptions.curved_contact`` at the flat-equivalent deflection of the curved contact
+  (equal displaced carcass area, :mod:`awdcli.terra.tyre_mode`; 3.2.3.2).
 * range: the hub penetration is capped at 0.95 R; under a load the soil cannot carry within
   that depth (wheel buried) ``wheel_load`` returns the smaller vertical force it reached.
 * the elastic zone behind the bottom follows eq. 3.28 only up to the rebound ``z_el``; the
@@ -100,6 +106,8 @@ from awdcli.terra.slip import slip_state
 from awdcli.terra.soil import _shear_factor, loading_pressure, plastic_shift, sinkage_modulus
 from awdcli.terra.params import N_WARM, WARM_ON, WARM_S, WARM_SLOPE, WARM_VALID
 from awdcli.terra.tyre_law import radial_stiffness, tyre_deflection, tyre_force_cz
+from awdcli.terra.tyre_mode import (elastic_weight, flat_equivalent_deflection,
+                                    rigid_ground_pressure, tyre_ground_pressure)
 from awdcli.terra.wong_reece import wong_reece_load, wong_reece_position
 
 _HALF_PI = 0.5 * math.pi
@@ -253,13 +261,18 @@ def _ab_factor(g: float, g_kept: float) -> float:
 
 @numba.njit(cache=True)
 def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, tol, radius,
-              width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights, acc):
+              width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights, acc,
+              opts, p_gcr):
     """Root s in (s_lo, s_hi] of g(s), bracketed by g(s_lo) = g_lo < 0 < g_hi = g(s_hi).
 
     Bracketed regula falsi with the Anderson-Bjoerck modification;
     target_kind 0: position-driven, g = Fz_soil(s; hr) - F_tyre(hr - s) (``cz`` the tyre's
     radial stiffness [N/m], :func:`awdcli.terra.tyre_law.radial_stiffness`);
-    target_kind 1: load-driven, g = Fz_soil(s; s + f) - Fz_target.
+    target_kind 1: load-driven, g = Fz_soil(s; s + f) - Fz_target;
+    target_kind 2: position-driven with the mode switch or the curved-contact correction,
+    g = :func:`_tyre_gap`;
+    target_kind 3: load-driven with the curved-contact correction: as 1 with the bottom
+    deflection :func:`_curved_bottom_deflection` of the flat deflection ``f``.
     The iteration runs on q = (s / s_max)^n, in which the soil force is close to linear
     (Fz ~ s^n for a flattened tyre), so that it converges in a few steps; it stops when
     ``|g| < tol`` [N] or the bracket is narrower than 1e-10 m.
@@ -286,6 +299,15 @@ def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, to
             _soil_integrals(s, hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound,
                             nodes, weights, acc)
             g = acc[_A_FZ] - tyre_force_cz(hr_or_f - s, cz, tyre.a2, tyre.b2)
+        elif target_kind == 2:
+            _soil_integrals(s, hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound,
+                            nodes, weights, acc)
+            g = _tyre_gap(s, hr_or_f, tyre, cz, k, n, p_gcr, opts, acc)
+        elif target_kind == 3:
+            fb = _curved_bottom_deflection(s, hr_or_f, radius)
+            _soil_integrals(s, s + fb, radius, width, k, n, cb, z_r, p_pre, z_shift,
+                            rebound, nodes, weights, acc)
+            g = acc[_A_FZ] - fz_target
         else:
             _soil_integrals(s, s + hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift,
                             rebound, nodes, weights, acc)
@@ -316,12 +338,58 @@ def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, to
 
 
 @numba.njit(cache=True)
-def _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc):
-    """g(s) = Fz_soil(s; hr) - F_tyre(hr - s) [N] of the position-driven equilibrium; fills
-    ``acc`` with the soil integrals at ``s``."""
+def _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc, p_gcr):
+    """g(s) = Fz_soil(s; hr) - F_tyre(hr - s) [N] of the position-driven equilibrium (or
+    :func:`_tyre_gap` with the mode switch or the curved-contact correction); fills ``acc``
+    with the soil integrals at ``s``."""
     _soil_integrals(s, hr, radius, tyre.width, k, soil.n, soil.cb, z_r, p_pre, z_shift,
                     opts.rebound, opts.nodes, opts.weights, acc)
+    if opts.mode_switch or opts.curved_contact:
+        return _tyre_gap(s, hr, tyre, cz, k, soil.n, p_gcr, opts, acc)
     return acc[_A_FZ] - tyre_force_cz(hr - s, cz, tyre.a2, tyre.b2)
+
+
+@numba.njit(cache=True)
+def _tyre_gap(s, hr, tyre, cz, k, n, p_gcr, opts, acc):
+    """Position-driven residual [N] with the mode switch and/or the curved-contact correction
+    (:mod:`awdcli.terra.tyre_mode`): ``cz (w f_hard(Fz_soil) - f_eq)``, the tyre's deflection
+    under the soil force (weighted by the elastic weight w) minus the contact's flat-equivalent
+    deflection (``hr - s`` without the correction).  Increasing in ``s`` (the soil force grows,
+    the deflection shrinks); ``acc`` holds the soil integrals at ``s``; ``cz`` [N/m] scales it
+    to a force, ``p_gcr`` [Pa] is p_i + p_c."""
+    fz = acc[_A_FZ]
+    if opts.curved_contact:
+        f_geo = flat_equivalent_deflection(s, hr, acc[_A_RS], tyre.radius)
+    else:
+        f_geo = hr - s
+    w = 1.0
+    if opts.mode_switch:
+        w = elastic_weight(fz, tyre.width, k, n, tyre.radius, p_gcr, opts.mode_band)
+    f_t = w * tyre_deflection(fz, tyre.inflation_pressure, tyre.a1, tyre.a2, tyre.b1, tyre.b2,
+                              tyre.b3, tyre.max_pressure)
+    return cz * (f_t - f_geo)
+
+
+@numba.njit(cache=True)
+def _curved_bottom_deflection(s, f_flat, radius):
+    """Bottom deflection f [m] whose curved contact at sinkage ``s`` [m] below the rut bottom
+    has the flat-equivalent deflection ``f_flat`` [m] (inverse of
+    :func:`awdcli.terra.tyre_mode.flat_equivalent_deflection` in f, which grows with f and is
+    at least f; bisection on [0, f_flat] to 1e-12 m)."""
+    if f_flat <= 0.0:
+        return 0.0
+    lo = 0.0
+    hi = f_flat
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        hr = s + mid
+        if flat_equivalent_deflection(s, hr, _geometry_radius(s, hr, radius), radius) < f_flat:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-12:
+            break
+    return 0.5 * (lo + hi)
 
 
 @numba.njit(cache=True)
@@ -345,8 +413,15 @@ def _position_sinkage(hr, radius, tyre, k, soil, z_r, p_pre, z_shift, opts, acc,
     n = soil.n
     width = tyre.width
     use_warm = warm.shape[0] >= N_WARM and warm[WARM_ON] > 0.5
-    s_lo = 0.0
+    kind = 0
     g_lo = -f_full
+    p_gcr = 0.0
+    if opts.mode_switch or opts.curved_contact:
+        kind = 2  # g = _tyre_gap, g(0) = -cz hr
+        g_lo = -cz * hr
+        if opts.mode_switch:
+            p_gcr = tyre_ground_pressure(tyre)
+    s_lo = 0.0
     s_hi = hr
     g_hi = 0.0
     hi_known = False
@@ -361,7 +436,8 @@ def _position_sinkage(hr, radius, tyre, k, soil, z_r, p_pre, z_shift, opts, acc,
         s_prev = -1.0
         g_prev = 0.0
         for step in range(_WARM_STEPS):
-            g = _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc)
+            g = _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc,
+                            p_gcr)
             if s_prev >= 0.0 and s != s_prev:  # secant update of the slope
                 sec = (g - g_prev) / (s - s_prev)
                 if sec > 0.0:
@@ -387,12 +463,13 @@ def _position_sinkage(hr, radius, tyre, k, soil, z_r, p_pre, z_shift, opts, acc,
     if not done:
         if not hi_known:
             s_hi = hr
-            g_hi = _position_g(hr, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc)
+            g_hi = _position_g(hr, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc,
+                               p_gcr)
             s = hr
         if g_hi > 0.0:
-            s, _, sl = _illinois(0, hr, 0.0, hr, s_lo, g_lo, s_hi, g_hi, tol, radius, width,
+            s, _, sl = _illinois(kind, hr, 0.0, hr, s_lo, g_lo, s_hi, g_hi, tol, radius, width,
                                  tyre, cz, k, n, soil.cb, z_r, p_pre, z_shift, opts.rebound,
-                                 opts.nodes, opts.weights, acc)
+                                 opts.nodes, opts.weights, acc, opts, p_gcr)
             if sl > 0.0:
                 slope = sl
         else:
@@ -563,9 +640,10 @@ def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f
     out[C.SLIP_ANGLE] = math.atan2(-vy, abs(vx))
     out[C.MODE] = C.MODE_RIGID
     if not opts.rigid and fz_static > 0.0:
-        # ground pressure a rigid wheel would exert at this load (eq. 3.12, 3.1)
-        z_rig = _bekker_rigid_sinkage(fz_static, width, k, soil.n, tyre.radius)
-        if k * z_rig ** soil.n > tyre.inflation_pressure:
+        # ground pressure a rigid wheel would exert at this load (eq. 3.12, 3.1) against
+        # inflation plus carcass pressure (3.2.3, awdcli.terra.tyre_mode)
+        if rigid_ground_pressure(fz_static, width, k, soil.n, tyre.radius) > \
+                tyre_ground_pressure(tyre):
             out[C.MODE] = C.MODE_ELASTIC
     out[C.RUT_DEPTH_OUT] = max(z0 + z_s - zel, rut_depth)  # eq. 3.19
     out[C.RUT_PRESSURE_OUT] = soil.compaction_capability * max(pmax, rut_pressure)
@@ -686,20 +764,27 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
     radius = tyre.radius
     acc = _scratch(opts.nodes)
     f = 0.0
+    kind = 1
+    n = soil.n
     if not opts.rigid:
         f = tyre_deflection(fz_n, tyre.inflation_pressure, tyre.a1, tyre.a2, tyre.b1,
                             tyre.b2, tyre.b3, tyre.max_pressure)
+        if opts.mode_switch:  # 3.2.3: rigid rim below the band, hard-road deflection above
+            f *= elastic_weight(fz_n, tyre.width, k, n, radius, tyre_ground_pressure(tyre),
+                                opts.mode_band)
+        if opts.curved_contact:
+            kind = 3  # f is the flat-equivalent deflection of the curved contact
     h_max = 0.95 * radius
     if f > 0.9 * h_max:
         f = 0.9 * h_max
     s_cap = h_max - f
     # first guess from Bekker's closed form (eq. 3.12), then expand the bracket
-    n = soil.n
     s_hi = _bekker_rigid_sinkage(fz_n, tyre.width, k, n, radius)
     if s_hi > s_cap:
         s_hi = s_cap
     for _ in range(60):
-        _soil_integrals(s_hi, s_hi + f, radius, tyre.width, k, n, soil.cb, z_r, p_pre,
+        fb = _curved_bottom_deflection(s_hi, f, radius) if kind == 3 else f
+        _soil_integrals(s_hi, s_hi + fb, radius, tyre.width, k, n, soil.cb, z_r, p_pre,
                         z_shift, opts.rebound, opts.nodes, opts.weights, acc)
         if acc[_A_FZ] >= fz_n or s_hi >= s_cap:
             break
@@ -708,8 +793,10 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
     if g_hi <= 0.0:
         s = s_hi  # buried to the cap: the soil cannot carry the load
     else:
-        s, _, _ = _illinois(1, f, fz_n, s_hi, 0.0, -fz_n, s_hi, g_hi, 1e-7 * fz_n, radius,
+        s, _, _ = _illinois(kind, f, fz_n, s_hi, 0.0, -fz_n, s_hi, g_hi, 1e-7 * fz_n, radius,
                             tyre.width, tyre, 0.0, k, n, soil.cb, z_r, p_pre, z_shift,
-                            opts.rebound, opts.nodes, opts.weights, acc)
+                            opts.rebound, opts.nodes, opts.weights, acc, opts, 0.0)
+    if kind == 3:
+        f = _curved_bottom_deflection(s, f, radius)  # acc holds the integrals at (s, s + f)
     _finish(0.0, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa,
             rut_passes, s, s + f, f, soil, tyre, opts, k, z_r, p_pre, z_shift, acc, True, out)

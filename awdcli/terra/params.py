@@ -97,6 +97,9 @@ N_WARM = 4
 N_WARM_SLOTS = 4
 #: default regulariser delta of the slip sinkage, eq. 3.48 (keeps z_s finite at |i| = 1) [-]
 SLIP_SINKAGE_DELTA = 0.25
+#: default width of the rigid/elastic blend in ln(p_rig / (p_i + p_c)): the weight goes from
+#: rigid to elastic while the pressure ratio grows from 0.95 to 1.05 [-]
+MODE_BAND = 0.1
 
 
 class TerraOptions(NamedTuple):
@@ -120,6 +123,9 @@ class TerraOptions(NamedTuple):
     warm: np.ndarray = np.zeros((0, N_WARM))  #: warm-start scratch, one row per wheel
     rebound: bool = True        #: elastic rebound behind the bottom (eq. 3.19, 3.27-3.28); False: the contact ends at bottom dead centre (the thesis's rigid wheel, eq. 3.11)
     slip_sinkage_delta: float = SLIP_SINKAGE_DELTA  #: regulariser delta of eq. 3.48 [-]
+    mode_switch: bool = False   #: rigid/elastic switch of 3.2.3 (blended, :mod:`awdcli.terra.tyre_mode`)
+    mode_band: float = MODE_BAND  #: width of the mode blend in ln(p_rig / (p_i + p_c)) [-]
+    curved_contact: bool = False  #: curved-contact correction of the tyre reaction (3.2.3.2)
 
 
 def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -133,15 +139,21 @@ def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
 def make_options(rigid: bool = False, wong_reece: bool = False, c1: float = 0.43,
                  c2: float = 0.32, multipass: bool = True, slip_sinkage: bool = True,
                  v_eps: float = 0.05, quadrature_points: int = 12, rebound: bool = True,
-                 slip_sinkage_delta: float = SLIP_SINKAGE_DELTA) -> TerraOptions:
+                 slip_sinkage_delta: float = SLIP_SINKAGE_DELTA, mode_switch: bool = False,
+                 mode_band: float = MODE_BAND, curved_contact: bool = False) -> TerraOptions:
     """Build :class:`TerraOptions` with ``quadrature_points`` Gauss points per contact zone.
 
     ``c1``, ``c2`` [-] the Wong-Reece coefficients of theta_m = (c1 + c2 i) theta_1;
     ``v_eps`` [m/s] the speed regularisation at standstill; ``rebound`` False ends the
     contact at bottom dead centre (no elastic zone behind it; with ``rigid`` the thesis's
     rigid wheel of eq. 3.11); ``slip_sinkage_delta`` [-] the regulariser of eq. 3.48
-    (``z_s = (1 - eps_p) h_L |i| / (1 - |i| + delta)``, > 0).
+    (``z_s = (1 - eps_p) h_L |i| / (1 - |i| + delta)``, > 0); ``mode_switch`` the
+    rigid/elastic switch of 3.2.3 for the elastic tyre, blended over ``mode_band`` [-] (> 0)
+    in ln(p_rig / (p_i + p_c)); ``curved_contact`` the curved-contact correction of the tyre
+    reaction (both :mod:`awdcli.terra.tyre_mode`).
     """
+    if not (mode_band > 0.0 and math.isfinite(mode_band)):
+        raise ValueError(f"mode_band must be > 0, got {mode_band}")
     if not (slip_sinkage_delta > 0.0 and math.isfinite(slip_sinkage_delta)):
         raise ValueError(f"slip_sinkage_delta must be > 0, got {slip_sinkage_delta}")
     for name, val in (("c1", c1), ("c2", c2)):
@@ -152,7 +164,9 @@ def make_options(rigid: bool = False, wong_reece: bool = False, c1: float = 0.43
                         c2=float(c2), multipass=bool(multipass), slip_sinkage=bool(slip_sinkage),
                         v_eps=float(v_eps), nodes=x, weights=w,
                         warm=np.zeros((N_WARM_SLOTS, N_WARM)), rebound=bool(rebound),
-                        slip_sinkage_delta=float(slip_sinkage_delta))
+                        slip_sinkage_delta=float(slip_sinkage_delta),
+                        mode_switch=bool(mode_switch), mode_band=float(mode_band),
+                        curved_contact=bool(curved_contact))
 
 
 # --------------------------------------------------------------------------- from_config
@@ -232,7 +246,8 @@ def options_from_config(block: Any = None, **overrides: Any) -> TerraOptions:
     kw: dict[str, Any] = {}
     if block is not None:
         for name in ("rigid", "wong_reece", "c1", "c2", "multipass", "slip_sinkage", "v_eps",
-                     "quadrature_points", "rebound", "slip_sinkage_delta"):
+                     "quadrature_points", "rebound", "slip_sinkage_delta", "mode_switch",
+                     "mode_band", "curved_contact"):
             val = block.get(name) if isinstance(block, dict) else getattr(block, name, None)
             if val is not None:
                 kw[name] = val

@@ -260,6 +260,14 @@ class TyreConfig(Model):
     lambda_2: Positive = Field(1.0, description="rill approach lambda at twice the nominal load [-]")
     inflation_pressure_front_bar: Positive = Field(description="front inflation pressure [bar]")
     inflation_pressure_rear_bar: Positive = Field(description="rear inflation pressure [bar]")
+    soft_soil_mode: Literal["elastic", "switch"] = Field(
+        "elastic", description="tyre on soft soil: 'elastic' (default) always deflects by the "
+        "hard-surface law; 'switch' applies the rigid/elastic switch of thesis 3.2.3 (rigid "
+        "rim where the rigid-wheel ground pressure is below inflation plus carcass pressure, "
+        "blended over 5 % either side; docs/soils.md)")
+    curved_contact_correction: bool = Field(
+        False, description="correct the hard-surface tyre reaction for the curved soft-soil "
+        "contact (thesis 3.2.3.2, equal displaced carcass area; docs/soils.md)")
 
     @field_validator("max_pressure_bar", "inflation_pressure_front_bar", "inflation_pressure_rear_bar")
     @classmethod

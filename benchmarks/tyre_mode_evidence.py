@@ -1,0 +1,83 @@
+"""Evidence for the soft-soil tyre mode (docs/soils.md): the single tyre and the vehicle with
+each option of ``vehicle.tyre.soft_soil_mode`` / ``curved_contact_correction``.
+
+Reduced runs of the shipped studies: studies/thesis/soils.yaml (O-O-O full throttle, 15 s)
+and studies/thesis/layouts_traction.yaml (the seven layouts on clay, loam and sand, drawbar
+pull test with the towing force growing at 2000 N/s).  Run::
+
+    python benchmarks/tyre_mode_evidence.py OUT [--variants elastic,switch,switch_curved]
+        [--baseline]   # --baseline: only the options the code had before (for another checkout)
+
+and it prints one table per study (Markdown) and writes OUT/<variant>/<study>/summary.csv.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+VARIANTS = {
+    "elastic": {},
+    "switch": {"vehicle.tyre.soft_soil_mode": "switch"},
+    "switch_curved": {"vehicle.tyre.soft_soil_mode": "switch",
+                      "vehicle.tyre.curved_contact_correction": True},
+    "curved": {"vehicle.tyre.curved_contact_correction": True},
+}
+
+STUDIES = {
+    "soils": ("studies/thesis/soils.yaml", {"duration_s": 15.0}, None),
+    "layouts_traction": ("studies/thesis/layouts_traction.yaml",
+                         {"towing_force_rate_N_per_s": 2000.0, "duration_s": 15.0}, None),
+}
+
+
+def reduced(path: str, manoeuvre: dict, overrides: dict, name: str) -> dict:
+    doc = copy.deepcopy(yaml.safe_load((ROOT / path).read_text()))
+    doc["name"] = name
+    base = doc["base"]
+    base["manoeuvre"] = {**base["manoeuvre"], **manoeuvre}
+    base["overrides"] = {**base.get("overrides", {}), **overrides}
+    doc.pop("figures", None)
+    return doc
+
+
+def run(out: Path, variant: str, overrides: dict, jobs: int) -> dict[str, pd.DataFrame]:
+    tables = {}
+    for study, (path, man, _) in STUDIES.items():
+        where = out / variant / study
+        where.mkdir(parents=True, exist_ok=True)
+        spec = where / "study.yaml"
+        spec.write_text(yaml.safe_dump(reduced(path, man, overrides, f"{study}-{variant}")))
+        subprocess.run([sys.executable, "-m", "awdcli", "run", str(spec), "--out", str(where),
+                        "--jobs", str(jobs)], check=True)
+        tables[study] = pd.read_csv(where / "summary.csv")
+    return tables
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out", type=Path)
+    ap.add_argument("--variants", default="elastic,switch,switch_curved")
+    ap.add_argument("--jobs", type=int, default=1)
+    args = ap.parse_args()
+    for v in args.variants.split(","):
+        tables = run(args.out, v, VARIANTS[v], args.jobs)
+        s = tables["soils"]
+        print(f"## {v}")
+        print(s[["soil", "time_to_50kmh_s"]].to_string(index=False))
+        t = tables["layouts_traction"]
+        cols = [c for c in ("soil", "layout", "max_drawbar_pull_N", "max_tractive_efficiency",
+                            "motion_efficiency") if c in t.columns]
+        print(t[cols].to_string(index=False))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,14 +1,15 @@
-"""Evidence for the soft-soil tyre mode (docs/soils.md): the single tyre and the vehicle with
-each option of ``vehicle.tyre.soft_soil_mode`` / ``curved_contact_correction``.
+"""Evidence for the soft-soil tyre mode (docs/soils.md): the vehicle with each option of
+``vehicle.tyre.soft_soil_mode`` / ``curved_contact_correction``.
 
-Reduced runs of the shipped studies: studies/thesis/soils.yaml (O-O-O full throttle, 15 s)
-and studies/thesis/layouts_traction.yaml (the seven layouts on clay, loam and sand, drawbar
-pull test with the towing force growing at 2000 N/s).  Run::
+Reduced runs of the shipped studies: studies/thesis/soils.yaml and inflation_pressure.yaml
+(O-O-O full throttle, 15 s) and studies/thesis/layouts_traction.yaml (the seven layouts on
+clay, loam and sand, drawbar pull test with the towing force growing at 2000 N/s).  Run::
 
     python benchmarks/tyre_mode_evidence.py OUT [--variants elastic,switch,switch_curved]
-        [--baseline]   # --baseline: only the options the code had before (for another checkout)
+        [--studies soils,layouts_traction,inflation_pressure]
 
-and it prints one table per study (Markdown) and writes OUT/<variant>/<study>/summary.csv.
+and it prints one table per study and writes OUT/<variant>/<study>/summary.csv.  With the
+variant ``elastic`` (no overrides) it also runs on a checkout without these options.
 """
 
 from __future__ import annotations
@@ -33,9 +34,10 @@ VARIANTS = {
 }
 
 STUDIES = {
-    "soils": ("studies/thesis/soils.yaml", {"duration_s": 15.0}, None),
+    "soils": ("studies/thesis/soils.yaml", {"duration_s": 15.0}),
     "layouts_traction": ("studies/thesis/layouts_traction.yaml",
-                         {"towing_force_rate_N_per_s": 2000.0, "duration_s": 15.0}, None),
+                         {"towing_force_rate_N_per_s": 2000.0, "duration_s": 15.0}),
+    "inflation_pressure": ("studies/thesis/inflation_pressure.yaml", {"duration_s": 15.0}),
 }
 
 
@@ -49,9 +51,11 @@ def reduced(path: str, manoeuvre: dict, overrides: dict, name: str) -> dict:
     return doc
 
 
-def run(out: Path, variant: str, overrides: dict, jobs: int) -> dict[str, pd.DataFrame]:
+def run(out: Path, variant: str, overrides: dict, jobs: int, studies: list[str]
+        ) -> dict[str, pd.DataFrame]:
     tables = {}
-    for study, (path, man, _) in STUDIES.items():
+    for study in studies:
+        path, man = STUDIES[study]
         where = out / variant / study
         where.mkdir(parents=True, exist_ok=True)
         spec = where / "study.yaml"
@@ -66,17 +70,17 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("out", type=Path)
     ap.add_argument("--variants", default="elastic,switch,switch_curved")
+    ap.add_argument("--studies", default=",".join(STUDIES))
     ap.add_argument("--jobs", type=int, default=1)
     args = ap.parse_args()
+    show = ("soil", "layout", "vehicle.tyre.inflation_pressure_front_bar", "time_to_50kmh_s",
+            "max_speed_kmh", "max_drawbar_pull_N", "max_tractive_efficiency", "motion_efficiency")
     for v in args.variants.split(","):
-        tables = run(args.out, v, VARIANTS[v], args.jobs)
-        s = tables["soils"]
+        tables = run(args.out, v, VARIANTS[v], args.jobs, args.studies.split(","))
         print(f"## {v}")
-        print(s[["soil", "time_to_50kmh_s"]].to_string(index=False))
-        t = tables["layouts_traction"]
-        cols = [c for c in ("soil", "layout", "max_drawbar_pull_N", "max_tractive_efficiency",
-                            "motion_efficiency") if c in t.columns]
-        print(t[cols].to_string(index=False))
+        for name, t in tables.items():
+            print(f"### {name}")
+            print(t[[c for c in show if c in t.columns]].to_string(index=False))
 
 
 if __name__ == "__main__":

@@ -160,14 +160,15 @@ def test_vehicle_tyre_fields_select_the_options():
     case = load_case({"vehicle": "defender110", "soil": "loam", "layout": "O-O-O",
                       "manoeuvre": {"type": "acceleration", "duration_s": 1.0},
                       "overrides": {"vehicle.tyre.soft_soil_mode": "switch",
-                                    "vehicle.tyre.curved_contact_correction": True}})
+                                    "vehicle.tyre.curved_contact_correction": True,
+                                    "vehicle.tyre.slip_sinkage_delta": 0.1}})
     stage = plan_manoeuvre(case.manoeuvre, case.vehicle)[0]
     topt = build_model(case, stage).P.topt
-    assert topt.mode_switch and topt.curved_contact
+    assert topt.mode_switch and topt.curved_contact and topt.slip_sinkage_delta == 0.1
     plain = load_case({"vehicle": "defender110", "soil": "loam", "layout": "O-O-O",
                        "manoeuvre": {"type": "acceleration", "duration_s": 1.0}})
     topt = build_model(plain, plan_manoeuvre(plain.manoeuvre, plain.vehicle)[0]).P.topt
-    assert not topt.mode_switch and not topt.curved_contact
+    assert not topt.mode_switch and not topt.curved_contact and topt.slip_sinkage_delta == 0.25
 
 
 def test_bad_mode_band_is_rejected():

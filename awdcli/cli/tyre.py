@@ -142,7 +142,7 @@ def register(app: typer.Typer) -> None:
         c2: Optional[float] = typer.Option(None, "--c2", help="Wong-Reece slip coefficient c2 [-] (default: the soil file's wong_reece_c2)."),
         soft_soil_mode: Optional[SoftSoilMode] = typer.Option(None, "--soft-soil-mode", help="Elastic tyre on soft soil: elastic (always deflects), or switch (rigid/elastic switch of thesis 3.2.3); default: the vehicle's tyre.soft_soil_mode."),
         curved_contact: Optional[bool] = typer.Option(None, "--curved-contact/--flat-contact", help="Curved-contact correction of the tyre reaction (3.2.3.2); default: the vehicle's tyre.curved_contact_correction."),
-        slip_sinkage_delta: Optional[float] = typer.Option(None, "--slip-sinkage-delta", help="Regulariser delta of the slip sinkage, eq. 3.48 [-] (default 0.25)."),
+        slip_sinkage_delta: Optional[float] = typer.Option(None, "--slip-sinkage-delta", help="Regulariser delta of the slip sinkage, eq. 3.48 [-] (default: the vehicle's tyre.slip_sinkage_delta, 0.25)."),
         slip: str = typer.Option("-0.5:1:0.05", "--slip", help="Slip range start:stop:step within [-1, 1]."),
         slip_angle: str = typer.Option("0", "--slip-angle", help="Slip angles [deg], comma list."),
         passes: int = typer.Option(1, "--pass", help="1: virgin soil, 2: in the rut of a wheel ahead."),
@@ -185,7 +185,7 @@ def register(app: typer.Typer) -> None:
             tyre = tyre._replace(width=width)
         if pressure is not None:
             tyre = tyre._replace(inflation_pressure=pressure * 1e5)
-        extra = {} if slip_sinkage_delta is None else {"slip_sinkage_delta": slip_sinkage_delta}
+        delta = veh.tyre.slip_sinkage_delta if slip_sinkage_delta is None else slip_sinkage_delta
         opts = make_options(rigid=rigid or wong_reece, wong_reece=wong_reece,
                             c1=soil_cfg.wong_reece_c1 if c1 is None else c1,
                             c2=soil_cfg.wong_reece_c2 if c2 is None else c2,
@@ -194,7 +194,7 @@ def register(app: typer.Typer) -> None:
                                          else soft_soil_mode.value) == "switch",
                             curved_contact=(veh.tyre.curved_contact_correction
                                             if curved_contact is None else curved_contact),
-                            **extra)
+                            slip_sinkage_delta=delta)
         table = tyre_sweep(soil_from_config(soil_cfg), tyre, opts, load, slips, angles,
                            passes=passes, speed_mps=speed)
         csv_path = write_table(table, Path(out) / "tyre_sweep.csv")

@@ -141,7 +141,8 @@ def build_model(case, stage: Stage, *, contact: int = CONTACT_TERRA, contact_k_N
         tyre_f = tyre_from_config(v.tyre, "front")
         tyre_r = tyre_from_config(v.tyre, "rear")
         topt = options_from_config(None, mode_switch=v.tyre.soft_soil_mode == "switch",
-                                   curved_contact=bool(v.tyre.curved_contact_correction))
+                                   curved_contact=bool(v.tyre.curved_contact_correction),
+                                   slip_sinkage_delta=float(v.tyre.slip_sinkage_delta))
         dt = build_drivetrain(v, case.layout, case.devices or None, case.fluids or None,
                               transfer_range=stage.transfer_range)
     except ValueError as exc:

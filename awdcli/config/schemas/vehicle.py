@@ -265,6 +265,9 @@ class TyreConfig(Model):
         "hard-surface law; 'switch' applies the rigid/elastic switch of thesis 3.2.3 (rigid "
         "rim where the rigid-wheel ground pressure is below inflation plus carcass pressure, "
         "blended over 5 % either side; docs/soils.md)")
+    slip_sinkage_delta: Positive = Field(
+        0.25, description="regulariser delta of the slip sinkage, z_s = (1 - eps_p) h_L |i| / "
+        "(1 - |i| + delta) (eq. 3.48 as read) [-]; its effect on the maximum pull: docs/soils.md")
     curved_contact_correction: bool = Field(
         False, description="correct the hard-surface tyre reaction for the curved soft-soil "
         "contact (thesis 3.2.3.2, equal displaced carcass area; docs/soils.md)")

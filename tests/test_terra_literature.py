@@ -249,3 +249,17 @@ def test_slip_sinkage_delta_is_a_parameter(tmp_path):
     bad = CliRunner().invoke(app, ["tyre", "sweep", "--soil", "loam", "--slip-sinkage-delta",
                                    "0", "--out", str(tmp_path / "x")])
     assert bad.exit_code == 2
+
+
+def test_pascal_typed_for_bar_fails_in_a_real_process(tmp_path):
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "awdcli", "tyre", "sweep", "--soil", "loam",
+                           "--pressure", "190000", "--out", str(tmp_path)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == ("error: <command line>: pressure: 190000 is not a plausible "
+                                   "value in bar: expected 0.2-10 bar (is it given in another "
+                                   "unit?)")
+    assert proc.stdout == "" and not any(tmp_path.iterdir())

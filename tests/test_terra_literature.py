@@ -186,10 +186,13 @@ def test_literature_soil_needs_no_as2tm_coefficients(tmp_path):
           kc_N_per_cm_n1=1.0, kphi_N_per_cm_n2=1.0), "not kc_N_per_cm_n1"),
     (dict(kc_N_per_cm_n1=1.0, kphi_N_per_cm_n2=1.0, reece_kc_prime=3.0), "reece"),
     (dict(kc_N_per_cm_n1=1.0, kphi_N_per_cm_n2=1.0, density_g_per_cm3=1600.0), "g/cm^3"),
+    (dict(kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=1.52843e+6), "N/cm^(n+2)"),  # SI typed
+    (dict(kc_N_per_cm_n1=2.0e+4, kphi_N_per_cm_n2=1.0), "N/cm^(n+1)"),
+    (dict(kc_N_per_cm_n1=1.0, kphi_N_per_cm_n2=1.0, cohesion_N_per_cm2=23000.0), "N/cm^2"),
 ])
 def test_bad_pressure_sinkage_declarations_are_rejected(tmp_path, fields, needle):
-    path = soil_yaml(tmp_path / "bad.yaml", n=1.0, cohesion_N_per_cm2=0.1,
-                     friction_angle_deg=30.0, shear_modulus_cm=1.0, **fields)
+    base = dict(n=1.0, cohesion_N_per_cm2=0.1, friction_angle_deg=30.0, shear_modulus_cm=1.0)
+    path = soil_yaml(tmp_path / "bad.yaml", **{**base, **fields})
     with pytest.raises(InputError) as exc:
         load_soil(path)
     assert needle in str(exc.value)

@@ -70,6 +70,9 @@ PLAUSIBLE_RANGES = {
     "tyre_radius_m": (0.1, 2.0, "m"),
     "tyre_width_m": (0.02, 2.0, "m"),
     "soil_density_g_per_cm3": (0.3, 3.0, "g/cm^3"),
+    "bekker_kc_N_per_cm_n1": (0.0, 1.0e4, "N/cm^(n+1)"),
+    "bekker_kphi_N_per_cm_n2": (0.0, 1.0e4, "N/cm^(n+2)"),
+    "cohesion_N_per_cm2": (0.0, 100.0, "N/cm^2"),
 }
 
 

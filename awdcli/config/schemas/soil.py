@@ -113,6 +113,26 @@ class SoilConfig(Model):
         check_plausible(v, "soil_density_g_per_cm3")
         return v
 
+    @field_validator("kc_N_per_cm_n1")
+    @classmethod
+    def _plausible_kc(cls, v: Optional[float]) -> Optional[float]:
+        if v is not None:
+            check_plausible(v, "bekker_kc_N_per_cm_n1")
+        return v
+
+    @field_validator("kphi_N_per_cm_n2")
+    @classmethod
+    def _plausible_kphi(cls, v: Optional[float]) -> Optional[float]:
+        if v is not None:
+            check_plausible(v, "bekker_kphi_N_per_cm_n2")
+        return v
+
+    @field_validator("cohesion_N_per_cm2")
+    @classmethod
+    def _plausible_cohesion(cls, v: float) -> float:
+        check_plausible(v, "cohesion_N_per_cm2")
+        return v
+
     @model_validator(mode="after")
     def _wong(self) -> "SoilConfig":
         if self.shear_law == "wong" and (self.wong_K_w_cm is None or self.wong_K_r is None):

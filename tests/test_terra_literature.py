@@ -41,9 +41,24 @@ def sand_file(tmp_path, **extra):
                      **extra)
 
 
-def sweep(soil, *args, slip="0.2:0.2:1"):
-    res = CliRunner().invoke(app, ["tyre", "sweep", "--soil", str(soil), "--radius",
-                                   str(WHEEL["R"]), "--width", str(WHEEL["b"]), "--load",
+def wheel_file(tmp_path):
+    """The library vehicle with the literature wheel as its tyre (radius = rolling radius)."""
+    from pathlib import Path
+
+    doc = yaml.safe_load((Path(__file__).resolve().parents[1] / "vehicles" /
+                          "defender110.yaml").read_text())
+    cm = {"free_radius_cm": WHEEL["R"] * 100.0, "dynamic_radius_cm": WHEEL["R"] * 100.0,
+          "width_cm": WHEEL["b"] * 100.0, "contact_width_cm": WHEEL["b"] * 100.0}
+    doc["tyre"].update(cm)
+    path = tmp_path / "wheel.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return path
+
+
+def sweep(soil, *args, slip="0.2:0.2:1", wheel=None):
+    geometry = (["--vehicle", str(wheel)] if wheel is not None else
+                ["--radius", str(WHEEL["R"]), "--width", str(WHEEL["b"])])
+    res = CliRunner().invoke(app, ["tyre", "sweep", "--soil", str(soil), *geometry, "--load",
                                    str(WHEEL["W"]), "--slip", slip, "--format", "json",
                                    "--out", str(soil.parent / "out"), *args])
     assert res.exit_code == 0, res.output
@@ -96,13 +111,13 @@ def check_row(row, th1, dp, tq, R):
 
 
 def test_wong_reece_sand_with_kc_zero_from_files_matches_quadrature(tmp_path):
-    """kc = 0 in the file, c1/c2 from the file, checked against the quadrature; the CLI
-    flags --c1/--c2 override the file."""
+    """The wheel (vehicle file) and the soil (kc = 0, c1/c2) as files, checked against the
+    quadrature; the CLI flags --c1/--c2 override the file."""
     soil = sand_file(tmp_path, wong_reece_c1=0.3, wong_reece_c2=0.25)
     R, b, W = WHEEL["R"], WHEEL["b"], WHEEL["W"]
     sig = bekker_sigma(0.0, SAND["kphi_SI"], SAND["n"], b)
     args = (R, b, W, 0.2, SAND["c_Pa"], math.radians(SAND["phi_deg"]), SAND["K_m"])
-    row = sweep(soil, "--wong-reece")[0]
+    row = sweep(soil, "--wong-reece", wheel=wheel_file(tmp_path))[0]
     check_row(row, *wong_reece_quadrature(sig, *args, 0.3, 0.25), R)
     flagged = sweep(soil, "--wong-reece", "--c1", "0.43", "--c2", "0.32")[0]
     check_row(flagged, *wong_reece_quadrature(sig, *args, 0.43, 0.32), R)

@@ -9,9 +9,13 @@ and warm-started from each wheel's previous solution as inside the fixed-step in
 per call, of the order of a vehicle's wheel between two RK4 stages).
 
 Measured (best of 5, 2000 evaluations, shared 2-core development machine): cold 16-20 us,
-warm 7-8 us per four-wheel evaluation on clay, loam and sand.
+warm 7-8 us per four-wheel evaluation on clay, loam and sand.  With --switch (the
+rigid/elastic switch of 3.2.3) and --curved (the curved-contact correction), measured on a
+heavily loaded machine against the default in the same minutes (CPU time per four-wheel
+evaluation, cold, clay / loam / sand): default 28.2 / 23.4 / 23.2 us, switch 20.8 / 8.4 /
+25.2 us (a rigid-mode wheel needs one soil integral), switch + curved 24.2 / 8.3 / 29.4 us.
 
-Usage: python benchmarks/bench_terra.py [--repeat N]
+Usage: python benchmarks/bench_terra.py [--repeat N] [--switch] [--curved]
 """
 
 from __future__ import annotations
@@ -64,11 +68,13 @@ def main() -> None:
     """Print the time per four-wheel evaluation [us] on each library soil."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=2000, help="four-wheel evaluations per soil")
+    parser.add_argument("--switch", action="store_true", help="rigid/elastic switch of 3.2.3")
+    parser.add_argument("--curved", action="store_true", help="curved-contact correction")
     args = parser.parse_args()
     veh = load_vehicle("defender110")
     tf = T.tyre_from_config(veh.tyre, "front")
     tr = T.tyre_from_config(veh.tyre, "rear")
-    opts = T.make_options()
+    opts = T.make_options(mode_switch=args.switch, curved_contact=args.curved)
     out = np.zeros((4, C.N_OUT))
     vx = np.full(4, 5.0)
     vy = np.array([0.2, 0.2, 0.1, 0.1])

@@ -217,6 +217,14 @@ def test_bad_pressure_sinkage_declarations_are_rejected(tmp_path, fields, needle
     assert res.stderr.startswith("error: ") and needle in res.stderr
 
 
+@pytest.mark.parametrize("args,needle", [(["--c1", "0.3"], "--wong-reece"),
+                                         (["--wong-reece", "--c2", "1.5"], "[0, 1]")])
+def test_wong_reece_flags_are_checked(tmp_path, args, needle):
+    res = CliRunner().invoke(app, ["tyre", "sweep", "--soil", "sand", *args, "--out",
+                                   str(tmp_path)])
+    assert res.exit_code == 2 and needle in res.stderr
+
+
 @pytest.mark.parametrize("flag,value,unit", [("--pressure", "190000", "bar"),
                                              ("--pressure", "0.05", "bar"),
                                              ("--radius", "38", "m"),

@@ -172,6 +172,9 @@ def register(app: typer.Typer) -> None:
         for name, val in (("c1", c1), ("c2", c2)):
             if val is not None and not 0.0 <= val <= 1.0:
                 raise InputError(f"must lie in [0, 1], got {val:g}", file=CLI, field=name)
+            if val is not None and not wong_reece:
+                raise InputError("applies to the Wong-Reece wheel only: add --wong-reece",
+                                 file=CLI, field=name)
         if passes not in (1, 2):
             raise InputError(f"must be 1 or 2, got {passes}", file=CLI, field="pass")
         slips = parse_slip_range(slip)

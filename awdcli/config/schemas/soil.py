@@ -31,6 +31,11 @@ class SoilConfig(Model):
     The four AS2TM coefficients at the end of table A.3 have no equation in the thesis.
     awdcli keeps all four as documented data; the tyre-soil model (``awdcli.terra``) applies
     the compaction capability and the rolling resistance correction (see docs/soils.md).
+    A soil file may leave them out (and the damping and the elastic stiffness): they then
+    take neutral defaults (slippery coefficient 0, compaction capability 1, rolling
+    resistance correction 0, shearing offset 0, damping 0, no elastic rebound), so that a
+    soil from the rigid-wheel literature needs only its pressure-sinkage and shear
+    parameters.
     """
 
     kind: Literal["soil"] = "soil"

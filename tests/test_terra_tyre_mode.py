@@ -174,3 +174,16 @@ def test_vehicle_tyre_fields_select_the_options():
 def test_bad_mode_band_is_rejected():
     with pytest.raises(ValueError, match="mode_band"):
         T.make_options(mode_switch=True, mode_band=0.0)
+
+
+def test_mode_diagnostic_compares_with_inflation_plus_carcass_pressure():
+    # loam: a load whose rigid-wheel pressure lies between p_i (190 kPa) and p_i + p_c
+    # (199 kPa) is rigid; 3 % above p_i + p_c it is elastic (default options: diagnostic only)
+    s = SOILS["loam"]
+    k = soil_modulus(s, TYRE.width)
+    p_gcr = tyre_ground_pressure(TYRE)
+    p6 = rigid_ground_pressure(6000.0, TYRE.width, k, s.n, TYRE.radius)
+    between = 6000.0 * (0.5 * (TYRE.inflation_pressure + p_gcr) / p6) ** 2  # p_rig ~ F^0.5
+    above = 6000.0 * (1.03 * p_gcr / p6) ** 2
+    assert row(between, "loam", ELASTIC)[C.MODE] == C.MODE_RIGID
+    assert row(above, "loam", ELASTIC)[C.MODE] == C.MODE_ELASTIC

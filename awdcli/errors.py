@@ -15,6 +15,12 @@ class AwdcliError(Exception):
     exit_code = 1
 
 
+class DataWarning(UserWarning):
+    """A valid input or result the user should know about (an acknowledged inconsistency in a
+    library file, a run that crossed a device limit); the command line prints it as one line
+    ``warning: ...`` on stderr."""
+
+
 class InputError(AwdcliError):
     """Bad user input: names the file, the field path and the problem.
 

@@ -42,6 +42,7 @@ housing:                         # part 5
   mass_kg: 2.9069
   conduction_coefficient_W_per_m2K: 400.0
   convection_coefficient_W_per_m2K: 10.0
+  pressure_rating_Pa: 1.0e+7        # 100 bar: assumed, not in A.2 (guard rail)
 steel:
   density_kg_per_m3: 7832
   shear_modulus_Pa: 1.0e+11

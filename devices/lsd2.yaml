@@ -5,6 +5,8 @@ description: Visco-lock limited-slip differential LSD II of section 5.6.1 (test 
 notes:
   - "steel specific heat read 434 J/(kg K) (printed 4340)"
   - "filling ratio printed under [%] read as a fraction"
+  - "housing.inner_diameter_m: A.2 prints 54.5 mm, below the inner plate diameter 79.6 mm (2 x 39.8 mm); kept as printed (it sets the core-to-housing conductance), the plate radii are confirmed by the fluid volume"
+  - "housing.length_m: A.2 prints 33 mm with 11 mm end walls, 11 mm inside, below the plate stack 14.7 mm (14 x 0.4 mm + 13 x 0.7 mm); kept as printed"
 device_type: lsd
 default_fluid: lsd2
 inner_plate:                     # part 1
@@ -42,6 +44,7 @@ housing:                         # part 5
   mass_kg: 2.0532
   conduction_coefficient_W_per_m2K: 400.0
   convection_coefficient_W_per_m2K: 10.0
+  pressure_rating_Pa: 1.0e+7        # 100 bar: assumed, not in A.2 (guard rail)
 steel:
   density_kg_per_m3: 7832
   shear_modulus_Pa: 1.0e+11

@@ -15,3 +15,4 @@ thermal_expansion_per_K: 0.00096
 bulk_modulus_Pa: 6.25e+8
 thermal_conductivity_W_per_mK: 0.145
 specific_heat_J_per_kgK: 1444
+max_service_temp_C: 250.0        # guard rail: short-term limit of a silicone fluid sealed from air (not in A.2)

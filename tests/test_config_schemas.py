@@ -181,4 +181,4 @@ def test_counts_are_whole_numbers():
     with pytest.raises(InputError) as e:
         load_device({"base": "vc", "inner_plate": {"count": 27.5}})
     assert e.value.field == "inner_plate.count"
-    assert load_device({"base": "vc", "inner_plate": {"count": 20}}).n_shear_surfaces == 40
+    assert load_device({"base": "vc", "inner_plate": {"count": 20}, "outer_plate": {"count": 21}}).n_shear_surfaces == 40

@@ -29,7 +29,10 @@ def test_default_run_writes_table_and_figure(tmp_path):
     assert tb["speed_diff_rpm"].max() == pytest.approx(100.0)
     assert tb["speed_diff_rpm"].iloc[-1] == pytest.approx(0.0, abs=1e-9)
     assert (tmp_path / "rig.png").stat().st_size > 10_000
-    assert "peak torque" in res.stdout and "no hump" in res.stdout
+    assert "peak torque" in res.stdout and "hump from" in res.stdout  # eq. 5.58 alone: the plates reach the stop
+    res = runner.invoke(app, ["rig", "--centring-lift", "--no-figure", "--out", str(tmp_path / "lift")])
+    assert res.exit_code == 0, res.output
+    assert "no hump" in res.stdout
 
 
 def test_json_compare_models_profile_and_temperature(tmp_path):

@@ -12,13 +12,25 @@ from awdcli.sim.rig import RIG_COLUMNS, run_rig
 from awdcli.visco.params import from_config
 
 
-def _lsd2(model="full"):
-    return from_config(load_device("lsd2"), load_fluid("lsd2"), model=model)
+def _lsd2(model="full", **kw):
+    return from_config(load_device("lsd2"), load_fluid("lsd2"), model=model, **kw)
 
 
-def test_lsd2_rises_fast_levels_off_and_does_not_hump():
+def test_lsd2_humps_in_the_ramp_under_eq_5_58_alone():
+    # without a restoring term the wedge force b (P1 + K_c P2) > 0 drives the plates to the
+    # stop within seconds, and the Coulomb torque adds to the viscous one: the thesis's "the
+    # coupling does not hump" (5.6.1) holds only with the centring lift
     t, w = load_profile(None)
     r = run_rig(_lsd2(), t, w, 26.0 + 273.15)
+    assert r.meta["hump_onset_s"] is not None and r.meta["hump_onset_s"] < 10.0
+    assert r.table["coulomb_torque_Nm"].max() > 0.0
+    with_lift = run_rig(_lsd2(centring_lift=True), t, w, 26.0 + 273.15)
+    assert with_lift.meta["hump_onset_s"] is None
+
+
+def test_lsd2_rises_fast_levels_off_and_does_not_hump_with_the_centring_lift():
+    t, w = load_profile(None)
+    r = run_rig(_lsd2(centring_lift=True), t, w, 26.0 + 273.15)
     tb = r.table.set_index("time_s")
     assert list(r.table.columns) == list(RIG_COLUMNS)
     peak = tb["torque_Nm"].loc[:10.0].max()
@@ -34,7 +46,8 @@ def test_lsd2_rises_fast_levels_off_and_does_not_hump():
 
 def test_higher_start_temperature_lowers_the_torque_capacity():
     t, w = parse_segments("ramp:100:10")
-    peaks = [run_rig(_lsd2(), t, w, c + 273.15).table["torque_Nm"].max() for c in (25.0, 80.0, 150.0)]
+    # viscous capacity: plates held off the stop (centring lift), no Coulomb torque
+    peaks = [run_rig(_lsd2(centring_lift=True), t, w, c + 273.15).table["torque_Nm"].max() for c in (25.0, 80.0, 150.0)]
     assert peaks[0] > peaks[1] > peaks[2] > 0.0
     # appendix A geometry and fluid: about 18 N m at 25 C and 4 N m at 150 C (the thesis
     # reports 65 and 50 N m); the drop follows the fluid's viscosity ratio (about 0.19)
@@ -42,14 +55,26 @@ def test_higher_start_temperature_lowers_the_torque_capacity():
     assert 0.1 < peaks[2] / peaks[0] < 0.4
 
 
-@pytest.mark.slow
-def test_vc_three_phases_and_bulk_pressure_like_fig_5_30_and_5_11():
+def test_vc_humps_before_the_voids_fill_under_eq_5_58_alone():
+    # the thesis's final phase needs the voids filled (5.6.2); with eq. 5.58 alone the plates
+    # reach the stop during the ramp, far below the fill temperature (about 195 C)
     p = from_config(load_device("vc"), load_fluid("vc"))
-    t, w = parse_segments("ramp:100:10,hold:455,ramp:0:5")
+    t, w = parse_segments("ramp:100:10,hold:5")
+    r = run_rig(p, t, w, 26.0 + 273.15)
+    onset = r.meta["hump_onset_s"]
+    assert onset is not None and onset < 15.0
+    tb = r.table.set_index("time_s")
+    assert tb["core_temp_C"].loc[onset] < 100.0 and tb["air_volume_fraction"].loc[onset] > 0.05
+
+
+@pytest.mark.slow
+def test_vc_three_phases_and_bulk_pressure_like_fig_5_30_and_5_11_with_the_centring_lift():
+    p = from_config(load_device("vc"), load_fluid("vc"), centring_lift=True)
+    t, w = parse_segments("ramp:100:10,hold:560,ramp:0:5")
     r = run_rig(p, t, w, 26.0 + 273.15, output_dt_s=0.25)
     tb = r.table.set_index("time_s")
     onset = r.meta["hump_onset_s"]
-    assert onset is not None and 60.0 < onset < 465.0
+    assert onset is not None and 60.0 < onset < 570.0
     pre = tb.loc[:onset - 1.0]
     # phase 1: rise over the ramp; phase 2: fall while the fluid heats, plates move axially
     t_peak = pre["torque_Nm"].idxmax()
@@ -93,7 +118,7 @@ def test_time_temperature_shift_weakens_the_temperature_effect():
     # with gc_T = gc nu0/nu_T the torque at 150 C keeps about 0.7 of the 25 C value, close to
     # the thesis's 50/65 = 0.77 (fig. 5.29); without the shift it keeps about 0.2
     t, w = parse_segments("ramp:100:10")
-    p = from_config(load_device("lsd2"), load_fluid("lsd2"), shift_critical_rate=True)
+    p = from_config(load_device("lsd2"), load_fluid("lsd2"), shift_critical_rate=True, centring_lift=True)
     peaks = [run_rig(p, t, w, c + 273.15).table["torque_Nm"].max() for c in (25.0, 150.0)]
     assert 0.6 < peaks[1] / peaks[0] < 0.85
 

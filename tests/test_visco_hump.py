@@ -89,7 +89,31 @@ def test_tab_twist_signs_and_coulomb_twist(vc):
     assert coulomb_twist(50.0, vc) == pytest.approx(0.1 * 50.0 * 0.0005588 * (0.05853 - 0.04547) / (4 * kg), rel=1e-12)
 
 
-def test_centring_holds_at_low_bulk_pressure_and_vanishes_at_high(vc):
+def test_axial_force_is_eq_5_58_alone_by_default(vc):
+    # 5.4.1: "the net axial force exerted on the tab is the sum of the integrated pressures on
+    # its side-1 and side-2", P = P1 + K_c P2; no centring term unless asked for
+    assert not vc.centring_lift
+    for p_bulk in (1.2e5, 5e6, 5e8):
+        for xi in (0.0, 0.4, 0.8):
+            f, _, wedge = axial_force(10.0, xi, 0.0, 400.0, p_bulk, vc)
+            assert f == wedge and f > 0.0
+    lifted = vc._replace(centring_lift=True)
+    f_lift, _, wedge = axial_force(10.0, 0.8, 0.0, 400.0, 1.2e5, lifted)
+    assert f_lift < wedge
+
+
+def test_vapour_pressure_default_lets_side_2_drop_below_ambient(vc):
+    # 5.4.1: side 2 "experiences a corresponding drop in pressure below the ambient pressure
+    # such that it is limited by the effective vapour pressure": at the filling pressure the
+    # suction still acts (the fluid's own vapour pressure, about 0 Pa, is the limit)
+    assert vc.vapour_pressure_Pa == 0.0
+    _, _, wedge_fill = axial_force(10.0, 0.0, 0.0, 400.0, vc.fill_pressure_Pa, vc)
+    _, _, wedge_p1 = axial_force(10.0, 0.0, 0.0, 400.0, vc.fill_pressure_Pa, vc._replace(vapour_pressure_Pa=vc.fill_pressure_Pa))
+    assert wedge_fill > wedge_p1 > 0.0
+
+
+def test_centring_option_holds_at_low_bulk_pressure_and_vanishes_at_high(vc):
+    vc = vc._replace(centring_lift=True, vapour_pressure_Pa=101325.0)
     temp = 400.0
     # gas phase (bulk pressure near the vapour pressure): a restoring equilibrium exists
     f_mid, _, _ = axial_force(10.0, 0.0, 0.0, temp, 1.2e5, vc)

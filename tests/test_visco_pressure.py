@@ -44,7 +44,7 @@ def test_volume_is_conserved_through_the_gas_liquid_transition(unit):
         assert v_air > 0.0
         assert v_air + v_fl == pytest.approx(v_h, rel=1e-12)
         # fluid mass conserved: compressed volume = free volume (1 - p'/K)
-        v_free = unit.fluid_volume_m3 * math.exp(beta * (t - unit.fill_temp_K))
+        v_free = unit.fluid_volume_m3 * (1.0 + beta * (t - unit.fill_temp_K))  # eq. 5.70
         assert v_fl == pytest.approx(v_free * (1 - (p - unit.fill_pressure_Pa) / unit.fluid.bulk_modulus_Pa), rel=1e-12)
 
 
@@ -71,3 +71,15 @@ def test_pressure_increases_with_temperature(unit, dt, step):
     p1, a1, *_ = bulk_state(t, unit)
     p2, a2, *_ = bulk_state(t + step, unit)
     assert p2 > p1 and a2 < a1
+
+
+def test_fluid_expansion_follows_eq_5_70_and_moves_the_fill_temperature():
+    # eq. 5.70: V_ff = C_f V_h (1 + beta dT); the voids fill where C_f (1 + beta dT) =
+    # 1 + beta_h dT, dT = (1 - C_f) / (C_f beta - beta_h): VC 0.14 / (0.86 x 0.00096 - 3 x 16.2e-6)
+    vc = from_config(load_device("vc"), load_fluid("vc"))
+    assert vc.linear_expansion
+    dT = (1 - 0.86) / (0.86 * 0.00096 - 3 * 16.2e-6)
+    assert fill_temperature_K(vc) - vc.fill_temp_K == pytest.approx(dT, rel=1e-6)
+    # the integrated form exp(beta dT) fills the voids about 11 K earlier
+    expo = vc._replace(linear_expansion=False)
+    assert 8.0 < fill_temperature_K(vc) - fill_temperature_K(expo) < 15.0

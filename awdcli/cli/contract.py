@@ -15,11 +15,12 @@ import importlib
 import json
 import sys
 import traceback
+import warnings
 from typing import Any, Callable, TypeVar
 
 import typer
 
-from awdcli.errors import AwdcliError, InputError
+from awdcli.errors import AwdcliError, DataWarning, InputError
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -76,7 +77,17 @@ def handle_errors(func: F) -> F:
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
-            return func(*args, **kwargs)
+            with warnings.catch_warnings():
+                shown = warnings.showwarning
+
+                def show(message, category, filename, lineno, file=None, line=None):
+                    if issubclass(category, DataWarning):
+                        print(f"warning: {message}", file=sys.stderr)
+                    else:
+                        shown(message, category, filename, lineno, file, line)
+
+                warnings.showwarning = show
+                return func(*args, **kwargs)
         except _passthrough():
             raise
         except InputError as exc:

@@ -18,6 +18,10 @@ speed profile (default 0 -> 100 rpm in 10 s, hold 25 s, back to zero in 10 s).
 Writes OUT/rig.csv (time_s, speed_diff_rpm, torque_Nm, viscous_torque_Nm,
 coulomb_torque_Nm, core_temp_C, housing_temp_C, pressure_Pa, air_volume_fraction,
 plate_position, tab_twist_rad, mode) and OUT/rig.png (time histories like fig. 5.26/5.30).
+When the core passes the fluid's maximum service temperature or the bulk pressure the
+housing's pressure rating, the run also writes OUT/events.csv (time_s, quantity, value,
+limit), lists the events in the summary (limits_exceeded: true) and warns on stderr;
+--stop-at-limit ends the run there.
 With --compare-models also OUT/rig_models.csv and OUT/rig_models.png (torque vs
 differential speed for the four model levels, like fig. 5.7).
 
@@ -45,7 +49,8 @@ class Format(str, Enum):
     json = "json"
 
 
-def _unit(device: str, fluid: Optional[str], model: str, ambient_C: float, shift: bool = False):
+def _unit(device: str, fluid: Optional[str], model: str, ambient_C: float, shift: bool = False,
+          centring: bool = False):
     from awdcli.config import load_device, load_fluid
     from awdcli.visco.params import from_config
 
@@ -55,7 +60,8 @@ def _unit(device: str, fluid: Optional[str], model: str, ambient_C: float, shift
         raise InputError("the device names no default fluid; give --fluid", file="<command line>", field="fluid")
     flu = load_fluid(fluid_ref)
     try:
-        unit = from_config(dev, flu, model=model, shift_critical_rate=shift, ambient_K=ambient_C + 273.15)
+        unit = from_config(dev, flu, model=model, shift_critical_rate=shift, ambient_K=ambient_C + 273.15,
+                           centring_lift=centring)
         return unit, dev.name, flu.name
     except ValueError as exc:
         field, _, problem = str(exc).partition(": ")
@@ -160,6 +166,14 @@ def register(app: typer.Typer) -> None:
         drive_limit: Optional[float] = typer.Option(
             None, "--drive-torque-limit", help="Torque limit of the drive [N m] (default: ideal speed source)."
         ),
+        centring: bool = typer.Option(
+            False, "--centring-lift",
+            help="Add the centring lift of the plates' symmetric texture to the axial force (not in the thesis).",
+        ),
+        stop_at_limit: bool = typer.Option(
+            False, "--stop-at-limit",
+            help="Stop when the core passes the fluid's maximum service temperature or the bulk pressure the housing's rating.",
+        ),
         shift: bool = typer.Option(
             False, "--shift-critical-rate", help="Shift the critical shear rate with temperature (time-temperature superposition)."
         ),
@@ -182,32 +196,51 @@ def register(app: typer.Typer) -> None:
             raise InputError(f"must be > 0 N m, got {drive_limit}", file="<command line>", field="drive-torque-limit")
         if not (0.0 < dt <= 0.01):
             raise InputError(f"must be in (0, 0.01] s, got {dt}", file="<command line>", field="dt")
-        params, dev_name, flu_name = _unit(device, fluid, model.value, ambient, shift)
         t_prof, w_prof = load_profile(profile)
+        params, dev_name, flu_name = _unit(device, fluid, model.value, ambient, shift, centring)
         temp_K = temperature + 273.15
         out_dt = max(dt, 0.05 if t_prof[-1] <= 120.0 else 0.25)
-        result = run_rig(params, t_prof, w_prof, temp_K, dt_s=dt, output_dt_s=out_dt, drive_torque_limit_Nm=drive_limit)
+        result = run_rig(params, t_prof, w_prof, temp_K, dt_s=dt, output_dt_s=out_dt, drive_torque_limit_Nm=drive_limit,
+                         stop_at_limit=stop_at_limit)
         files = [str(write_table(result.table, out / "rig.csv"))]
+        events = result.meta["events"]
+        if events:
+            files.append(str(write_table(pd.DataFrame(events, columns=["time_s", "quantity", "value", "limit"]),
+                                         out / "events.csv")))
         title = f"rig: {dev_name} with fluid {flu_name}, {model.value} model, start {temperature:g} C"
         if not no_figure:
             files.append(str(save_figure(rig_figure(result.table, title), out / "rig.png")))
+        i_peak = int(result.table["torque_Nm"].abs().to_numpy().argmax())  # largest magnitude, with its sign
         summary = {
             "device": dev_name,
             "fluid": flu_name,
             "model": model.value,
             "initial_temp_C": temperature,
             "shift_critical_rate": shift,
+            "centring_lift": centring,
             "duration_s": float(t_prof[-1]),
-            "peak_torque_Nm": float(result.table["torque_Nm"].max()),
-            "peak_torque_time_s": float(result.table["time_s"][result.table["torque_Nm"].idxmax()]),
+            "peak_torque_Nm": float(result.table["torque_Nm"].iloc[i_peak]),
+            "peak_torque_time_s": float(result.table["time_s"].iloc[i_peak]),
             "final_core_temp_C": float(result.table["core_temp_C"].iloc[-1]),
             "max_pressure_Pa": float(result.table["pressure_Pa"].max()),
             "hump_onset_s": result.meta["hump_onset_s"],
             "work_J": result.work_J,
             "energy_balance_error": (result.stored_J + result.heat_out_J - result.work_J) / max(abs(result.work_J), 1e-12),
             "drive_torque_limit_Nm": drive_limit,
+            "limits": {"max_service_temp_C": params.max_temp_K - 273.15, "pressure_rating_Pa": params.max_pressure_Pa},
+            "events": events,
+            "limits_exceeded": bool(events),
+            "stopped_at_limit": result.meta["stopped_at_limit"],
+            "max_substeps": result.meta["max_substeps"],
+            "converged": result.meta["converged"],
             "wall_time_s": result.meta["wall_time_s"],
         }
+        for e in events:
+            print(f"warning: {e['quantity']} {e['value']:.4g} exceeds the limit {e['limit']:.4g} at {e['time_s']:.2f} s"
+                  + (" (run stopped)" if result.meta["stopped_at_limit"] else ""), file=sys.stderr)
+        if not result.meta["converged"]:
+            print(f"warning: the plate position needed more than {result.meta['max_substeps']} sub-steps per step; "
+                  "the result may not be converged (use a smaller --dt)", file=sys.stderr)
         if compare_models:
             tables = {}
             peaks = {}
@@ -217,7 +250,7 @@ def register(app: typer.Typer) -> None:
                     drive_torque_limit_Nm=drive_limit,
                 )
                 tables[level.value] = r.table
-                peaks[level.value] = float(r.table["torque_Nm"].max())
+                peaks[level.value] = float(r.table["torque_Nm"].iloc[int(r.table["torque_Nm"].abs().to_numpy().argmax())])
             long = pd.concat([tb.assign(model=name) for name, tb in tables.items()], ignore_index=True)
             files.append(str(write_table(long, out / "rig_models.csv")))
             if not no_figure:
@@ -233,6 +266,7 @@ def register(app: typer.Typer) -> None:
             f"{dev_name}/{flu_name} {model.value}: peak torque {summary['peak_torque_Nm']:.1f} N m at "
             f"{summary['peak_torque_time_s']:.1f} s, core {summary['final_core_temp_C']:.1f} C at the end, "
             f"max pressure {summary['max_pressure_Pa'] / 1e5:.2f} bar, {hump}"
+            + (f", {len(events)} limit event(s)" if events else "")
         )
         for f in files:
             print(f"wrote {f}", file=sys.stderr)

@@ -21,6 +21,9 @@ class SimResult:
         ``{time_s, kind, detail}`` mode switches: gear shifts, clutch and lock changes,
         termination), ``wall_time_s``, ``real_time_factor`` (simulated / wall time),
         ``duration_s`` (simulated), ``terminated`` (why the run stopped early, or None),
+        ``limit_events`` (``{time_s, quantity, value, limit}`` for each visco-lock channel
+        above its fluid's service temperature or housing's pressure rating,
+        :mod:`awdcli.sim.limits`),
         ``n_rhs`` (right-hand side evaluations).
     """
 

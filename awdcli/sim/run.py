@@ -29,6 +29,7 @@ from awdcli.sim.build import Model, build_model
 from awdcli.sim.equilibrium import static_equilibrium
 from awdcli.sim.integrate import integrate_ivp, integrate_rk4
 from awdcli.sim.model import CONTACT_TERRA, IX_DRIVER, rhs_eval
+from awdcli.sim.limits import unit_limit_events
 from awdcli.sim.result import SimResult
 from awdcli.sim.stage import Stage
 
@@ -164,6 +165,13 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
                      "start_s": offset, "end_s": offset + t_end})
         offset += t_end
     channels = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
+    limit_events = unit_limit_events(channels, getattr(model.drivetrain, "unit_positions", ()), model.P.visco)
+    if limit_events and case.solver.stop_at_limit:
+        t_stop = limit_events[0]["time_s"]
+        channels = channels[channels["time_s"] <= t_stop].reset_index(drop=True)
+        limit_events = [e for e in limit_events if e["time_s"] <= t_stop]
+        offset = min(offset, t_stop)
+        terminated = "device limit reached"
     wall = time.perf_counter() - t_wall
     sim_s = float(offset)
     solver = case.solver
@@ -178,6 +186,7 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
         "duration_s": sim_s,
         "real_time_factor": sim_s / wall if wall > 0 else float("inf"),
         "terminated": terminated,
+        "limit_events": limit_events,
         "n_rhs": int(n_rhs),
         "stages": info,
     }

@@ -19,6 +19,7 @@ from awdcli.study.progress import StudyProgress
 from awdcli.study.runner import CaseOutcome, CaseTask, runner_name
 from awdcli.study.spec import PreparedCase, PreparedStudy
 from awdcli.study.store import RunDir
+from awdcli.sim.limits import describe_limit_events
 from awdcli.study.tables import ratings_table, summary_table
 
 RESOLVED = "study.resolved.yaml"
@@ -156,6 +157,10 @@ def run_study(
     finally:
         prog.close()
     ordered = [outcomes[c.case_id] for c in study.cases]
+    for o in ordered:
+        if o.meta.get("limit_events"):
+            print(f"warning: case {o.case_id}: device limit crossed: {describe_limit_events(o.meta['limit_events'])}",
+                  file=sys.stderr)
     if progress:
         _print_notes(ordered)
     summary = summary_table(study, ordered)

@@ -8,12 +8,14 @@ import numpy as np
 import pandas as pd
 
 from awdcli.metrics import rate
+from awdcli.sim.limits import describe_limit_events
 from awdcli.study.runner import CaseOutcome
 
 
 def summary_table(study, outcomes: Sequence[CaseOutcome]) -> pd.DataFrame:
     """``case_id``, the varied values, layout/soil/manoeuvre, the metrics, ``status``,
-    ``wall_time_s`` and ``hash``; rows in case order."""
+    ``limit_events`` (the visco-lock limits the case crossed, empty if none), ``wall_time_s``
+    and ``hash``; rows in case order."""
     varied = list(study.spec.matrix)
     desc = [d for d in ("layout", "soil", "manoeuvre") if d not in varied]
     metric_cols: list[str] = []
@@ -28,10 +30,11 @@ def summary_table(study, outcomes: Sequence[CaseOutcome]) -> pd.DataFrame:
         row.update({d: case.descriptors.get(d) for d in desc})
         row.update({m: o.metrics.get(m, np.nan) for m in metric_cols})
         row["status"] = o.status
+        row["limit_events"] = describe_limit_events(o.meta.get("limit_events"))
         row["wall_time_s"] = round(float(o.wall_time_s), 3)
         row["hash"] = case.case_hash[:16]
         rows.append(row)
-    cols = ["case_id", *varied, *desc, *metric_cols, "status", "wall_time_s", "hash"]
+    cols = ["case_id", *varied, *desc, *metric_cols, "status", "limit_events", "wall_time_s", "hash"]
     df = pd.DataFrame(rows, columns=cols)
     for k in varied:  # one type per column (Parquet): mixed values become their labels
         kinds = {type(v) for v in df[k] if v is not None}

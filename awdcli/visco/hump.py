@@ -25,15 +25,15 @@ How the inner plate moves axially is not written as an equation in the thesis (f
   (air release) pressure: its mean cannot exceed ``p_bulk - p_v``, so side 2 contributes
   ``K_c P2`` with ``K_c = min(1, (p_bulk - p_v) l / P2)`` (eq. 5.58:
   ``P = P1 + K_c P2``).  Both push the plate towards side 3.
-* Centring (shear mode): both faces carry the slotted edges of the tabs and slots, a
-  symmetric texture of depth ``h_e``.  Under a full film a symmetric texture carries no
-  net load (its over-pressure and suction cancel); where the suction is vapour-limited the
-  cut-off part is lost and the face carries a net lift ``L(S) = max(0, W(S) - (p_bulk -
-  p_v) l)`` pushing the plate away from that face.  The centring force is
-  ``L(S2) - L(S1)``.  At low bulk pressure (gas phase, voids present) it holds the plate
-  at an offset equilibrium; once the voids are filled the bulk pressure rises sharply
-  (liquid phase), the suction is no longer limited, the centring vanishes, the full wedge
-  force (``K_c = 1``) acts, and the plate is driven into contact (steps 6, 7).
+* Net axial force per tab ``b (P1 + K_c P2)`` (eq. 5.58, "the sum of the integrated
+  pressures on its side-1 and side-2", 5.4.1): nothing else acts on the plate in 5.21-5.58.
+* Centring lift (option ``centring_lift``, off by default; not in the thesis): both faces
+  carry the slotted edges of the tabs and slots, a symmetric texture of depth ``h_e``; where
+  the suction is vapour-limited each face would carry a net lift ``L(S) = max(0, W(S) -
+  (p_bulk - p_v) l)`` pushing the plate away from it, a centring force ``L(S2) - L(S1)``.
+  It holds the plates off the stop until the voids fill (the three phases of fig. 5.30),
+  but it is not derived in the text and at high slip it outweighs the wedge (net force
+  towards the centre while in contact), so it is only an option.
 * Axial motion: the plate's inertia is negligible against the squeeze films on both
   sides (time constant ``m / c`` far below a millisecond), so the plate moves with the
   velocity at which the squeeze films over the tabs (long rectangular plate, Hamrock:
@@ -197,7 +197,8 @@ def axial_force(w_radps, xi, twist_rad, temp_K, p_bulk_Pa, p: UnitParams):
     damping_Nspm : float
         Squeeze-film damping of one tab, both faces [N s/m].
     wedge_N : float
-        Wedge part ``b (P1 + K_c P2)`` [N] (eq. 5.58).
+        Wedge part ``b (P1 + K_c P2)`` [N] (eq. 5.58); the force itself unless
+        ``p.centring_lift``.
     """
     mu0, gc = fluid_state(temp_K, p.fluid)
     return axial_force_props(w_radps, xi, twist_rad, mu0, gc, p_bulk_Pa, p)
@@ -227,9 +228,11 @@ def axial_force_props(w_radps, xi, twist_rad, mu0, gc, p_bulk_Pa, p: UnitParams)
     if p2 > cap:
         kc = cap / p2  # eq. 5.58
     wedge = p1 + kc * p2
-    he = 0.5 * p.edge_height_m
-    lift1 = max(slider_load(mu1, u, l, s1 + he, s1 - he) - cap, 0.0)
-    lift2 = max(slider_load(mu2, u, l, s2 + he, s2 - he) - cap, 0.0)
-    force = b * (wedge - (lift2 - lift1))
+    force = b * wedge  # eq. 5.58
+    if p.centring_lift:
+        he = 0.5 * p.edge_height_m
+        lift1 = max(slider_load(mu1, u, l, s1 + he, s1 - he) - cap, 0.0)
+        lift2 = max(slider_load(mu2, u, l, s2 + he, s2 - he) - cap, 0.0)
+        force -= b * (lift2 - lift1)
     damping = b * l**3 * (mu1 / s1**3 + mu2 / s2**3)
     return force, damping, b * wedge

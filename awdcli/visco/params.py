@@ -65,6 +65,14 @@ STEEL_SPECIFIC_HEAT_JPKGK = 434.0
 ATMOSPHERIC_PA = 101325.0
 """Filling pressure default [Pa]."""
 
+DEFAULT_MAX_TEMP_K = 250.0 + 273.15
+"""Fluid's maximum service temperature when none is given [K]: 250 C, the short-term limit
+of a polydimethylsiloxane fluid sealed from air (the thesis gives none)."""
+
+DEFAULT_MAX_PRESSURE_PA = 100.0e5
+"""Housing's pressure rating when none is given, absolute [Pa]: 100 bar (assumed; the thesis
+gives none)."""
+
 
 class UnitParams(NamedTuple):
     """One visco-lock unit, SI (see the module docstring for the derivations).
@@ -115,6 +123,19 @@ class UnitParams(NamedTuple):
         The hump mode ends once |dw| and the bulk pressure are both below these [rad/s], [Pa].
     coulomb_smoothing_radps : float
         Width of the tanh sign of the Coulomb torque about dw = 0 [rad/s].
+    adiabatic_heat_capacity_JpK : float
+        Thermal mass of the adiabatic level, eq. 5.20 [J/K]: plates, spacers, drum
+        (housing) and fluid.
+    linear_expansion : bool
+        Free fluid volume ``V_f (1 + beta dT)`` as eq. 5.68/5.70 write it (True, default)
+        or ``V_f exp(beta dT)`` (False).
+    max_temp_K : float
+        Fluid's maximum service temperature [K] (guard rail, not a model input).
+    max_pressure_Pa : float
+        Housing's pressure rating, absolute [Pa] (guard rail, not a model input).
+    centring_lift : bool
+        Add the centring lift of a vapour-limited symmetric texture to the axial force
+        (:func:`awdcli.visco.hump.axial_force`); not in the thesis, off by default.
     model : int
         Model level (``MODEL_*``).
     shear_law : int
@@ -150,6 +171,11 @@ class UnitParams(NamedTuple):
     hump_exit_speed_radps: float
     hump_exit_pressure_Pa: float
     coulomb_smoothing_radps: float
+    adiabatic_heat_capacity_JpK: float
+    linear_expansion: bool
+    max_temp_K: float
+    max_pressure_Pa: float
+    centring_lift: bool
     model: int
     shear_law: int
     fluid: FluidParams
@@ -205,22 +231,34 @@ def make_unit(
     steel_linear_expansion_1pK: float = 16.2e-6,
     fill_temp_K: float = T_NOMINAL_K,
     fill_pressure_Pa: float = ATMOSPHERIC_PA,
-    vapour_pressure_Pa: float | None = None,
+    vapour_pressure_Pa: float = 0.0,
     ambient_K: float = T_NOMINAL_K,
     contact_film_m: float = 1.0e-6,
     hump_exit_speed_radps: float = 0.5,
     hump_exit_pressure_Pa: float = 5.0e5,
     coulomb_smoothing_radps: float = 0.05,
+    max_temp_K: float = DEFAULT_MAX_TEMP_K,
+    max_pressure_Pa: float = DEFAULT_MAX_PRESSURE_PA,
+    centring_lift: bool = False,
+    adiabatic_drum: bool = True,
+    linear_expansion: bool = True,
     model: int | str = MODEL_FULL,
     shear_law: int = SHEAR_LAW_TUNG_LINDEN,
 ) -> UnitParams:
     """Build a checked :class:`UnitParams` from appendix A.2 quantities (SI).
 
     Parameters are the A.2 rows in SI units ([m], [kg], [deg] for the tab angle,
-    [W/(m^2 K)], [Pa]); ``filling_ratio`` is a fraction (0, 1).  ``vapour_pressure_Pa``
-    defaults to the filling pressure: the fluid is saturated with air at filling, so air
-    comes out of solution wherever the film pressure drops below it (the "effective local
-    vapour pressure of the fluid/air mixture" of section 5.4).
+    [W/(m^2 K)], [Pa]); ``filling_ratio`` is a fraction (0, 1).  ``vapour_pressure_Pa``, the
+    "effective local vapour pressure of the fluid/air mixture" that limits the suction on side
+    2 (eq. 5.58), defaults to 0 Pa: the text lets side 2 drop "below the ambient pressure"
+    until the fluid "would flash into vapour" (section 5.4.1), and the vapour pressure of a
+    silicone fluid is negligible; the filling pressure (air release at once from a fluid
+    saturated with air) is the other reading, selectable here.  ``adiabatic_drum`` adds the
+    drum (housing) to the core's thermal mass of the adiabatic level (eq. 5.20's symbol
+    list); ``linear_expansion`` selects eq. 5.70's ``1 + beta dT`` (default) or
+    ``exp(beta dT)``; ``centring_lift`` adds the centring force of
+    :func:`awdcli.visco.hump.axial_force` (not in the thesis, off by default);
+    ``max_temp_K`` and ``max_pressure_Pa`` are the guard-rail limits.
 
     Returns
     -------
@@ -253,6 +291,8 @@ def make_unit(
         steel_specific_heat_JpkgK=steel_specific_heat_JpkgK,
         fill_temp_K=fill_temp_K,
         fill_pressure_Pa=fill_pressure_Pa,
+        max_temp_K=max_temp_K,
+        max_pressure_Pa=max_pressure_Pa,
         contact_film_m=contact_film_m,
         coulomb_smoothing_radps=coulomb_smoothing_radps,
     )
@@ -268,6 +308,7 @@ def make_unit(
         hump_exit_speed_radps=hump_exit_speed_radps,
         hump_exit_pressure_Pa=hump_exit_pressure_Pa,
         ambient_K=ambient_K,
+        vapour_pressure_Pa=vapour_pressure_Pa,
     ).items():
         _check(name, value, value >= 0.0, "must be >= 0")
     for name, value in dict(n_inner=n_inner, n_tabs=n_tabs, n_outer=n_outer).items():
@@ -343,12 +384,17 @@ def make_unit(
         housing_expansion_1pK=float(3.0 * steel_linear_expansion_1pK),  # eq. 5.71: beta_h = 3 alpha
         fill_temp_K=float(fill_temp_K),
         fill_pressure_Pa=float(fill_pressure_Pa),
-        vapour_pressure_Pa=float(fill_pressure_Pa if vapour_pressure_Pa is None else vapour_pressure_Pa),
+        vapour_pressure_Pa=float(vapour_pressure_Pa),
         ambient_K=float(ambient_K),
         contact_film_m=float(contact_film_m),
         hump_exit_speed_radps=float(hump_exit_speed_radps),
         hump_exit_pressure_Pa=float(hump_exit_pressure_Pa),
         coulomb_smoothing_radps=float(coulomb_smoothing_radps),
+        adiabatic_heat_capacity_JpK=float(core_c + housing_c if adiabatic_drum else core_c),  # eq. 5.20
+        linear_expansion=bool(linear_expansion),
+        max_temp_K=float(max_temp_K),
+        max_pressure_Pa=float(max_pressure_Pa),
+        centring_lift=bool(centring_lift),
         model=int(model),
         shear_law=int(shear_law),
         fluid=fluid,
@@ -417,6 +463,8 @@ def from_config(
         steel_shear_modulus_Pa=st.shear_modulus_Pa,
         steel_specific_heat_JpkgK=st.specific_heat_J_per_kgK,
         steel_linear_expansion_1pK=st.linear_expansion_per_K,
+        max_temp_K=fluid_cfg.max_service_temp_C + 273.15,
+        max_pressure_Pa=h.pressure_rating_Pa,
         model=model,
     )
     kwargs.update(overrides)

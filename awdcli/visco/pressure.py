@@ -4,8 +4,9 @@ At filling (temperature ``T_f``, pressure ``p_f``) the housing void ``V_h`` hold
 ``V_f = C_f V_h`` (eq. 5.69) and air ``V_a0 = (1 - C_f) V_h``.  At a core temperature T
 (fluid and air at the same temperature, first assumption of 5.4.2.1):
 
-* free fluid volume ``V_ff = V_f exp(beta (T - T_f))`` (eq. 5.68/5.70, integral of
-  ``dV = beta V dT``, eq. 5.66); housing ``V_h(T) = V_h (1 + beta_h (T - T_f))`` (eq. 5.71);
+* free fluid volume ``V_ff = V_f (1 + beta (T - T_f))`` as eq. 5.68 and 5.70 write it
+  (``UnitParams.linear_expansion``, the default; otherwise ``V_f exp(beta (T - T_f))``, the
+  integral of ``dV = beta V dT``); housing ``V_h(T) = V_h (1 + beta_h (T - T_f))`` (eq. 5.71);
 * the fluid is compressed by the gauge pressure ``p' = p - p_f`` with bulk modulus K
   (eq. 5.67): ``V_fl = V_ff (1 - p' / K)``;
 * the air fills what is left, ``V_a = V_h(T) - V_fl``, as an ideal gas
@@ -33,11 +34,15 @@ from awdcli.visco.params import UnitParams
 def free_volumes(temp_K, p: UnitParams):
     """Uncompressed fluid volume and housing void volume at a core temperature ``temp_K`` [K].
 
-    Returns ``(V_ff, V_h(T))`` [m^3]: ``V_f exp(beta (T - T_f))`` (eq. 5.68, 5.70) and
+    Returns ``(V_ff, V_h(T))`` [m^3]: ``V_f (1 + beta (T - T_f))`` (eq. 5.68, 5.70; or
+    ``V_f exp(beta (T - T_f))`` without ``p.linear_expansion``) and
     ``V_h (1 + beta_h (T - T_f))`` (eq. 5.71).
     """
     dT = temp_K - p.fill_temp_K
-    v_ff = p.fluid_volume_m3 * math.exp(p.fluid.expansion_1pK * dT)  # eq. 5.68, 5.70
+    if p.linear_expansion:
+        v_ff = p.fluid_volume_m3 * (1.0 + p.fluid.expansion_1pK * dT)  # eq. 5.68, 5.70
+    else:
+        v_ff = p.fluid_volume_m3 * math.exp(p.fluid.expansion_1pK * dT)  # integral of eq. 5.66
     v_h = p.void_volume_m3 * (1.0 + p.housing_expansion_1pK * dT)  # eq. 5.71
     return v_ff, v_h
 
@@ -84,8 +89,8 @@ def bulk_state(temp_K, p: UnitParams):
 def liquid_pressure_rise(temp_K, p: UnitParams):
     """Pressure rise of the liquid phase alone, eq. 5.72 (no air left).
 
-    The fluid's expansion ``1 + beta dT`` of eq. 5.70 is taken in its integrated form
-    ``exp(beta dT)``, as everywhere in this package (consistent with the density law).
+    The fluid's expansion is that of :func:`free_volumes` (eq. 5.70's ``1 + beta dT`` by
+    default).
 
     Parameters
     ----------
@@ -96,7 +101,7 @@ def liquid_pressure_rise(temp_K, p: UnitParams):
     Returns
     -------
     float
-        ``K (C_f e^(beta dT) - (1 + beta_h dT)) / (C_f e^(beta dT))`` [Pa]
+        ``K (C_f (1 + beta dT) - (1 + beta_h dT)) / (C_f (1 + beta dT))`` [Pa]
         (negative while voids remain).
     """
     v_ff, v_h = free_volumes(temp_K, p)

@@ -118,7 +118,8 @@ CHANNEL_NAMES = (
 MODE_SHEAR = 0
 MODE_HUMP = 1
 
-_KELVIN = 273.15
+KELVIN = 273.15
+"""0 C in kelvin [K]."""
 
 
 @numba.njit(cache=True)
@@ -247,14 +248,14 @@ def unit_rhs_props(dw_radps, x_unit, params: UnitParams, rho, nu_T, gc, out_dx, 
         out_dx[X_HOUSING_K] = (q_ch - q_ha) / p.housing_heat_capacity_JpK  # eq. 5.63
         out_dx[X_HEAT_OUT_J] = q_ha
     elif p.model == MODEL_ADIABATIC:
-        out_dx[X_CORE_K] = heat / p.core_heat_capacity_JpK  # eq. 5.20
+        out_dx[X_CORE_K] = heat / p.adiabatic_heat_capacity_JpK  # eq. 5.20
     else:
         out_dx[X_HEAT_OUT_J] = heat
     out_channels[CH_TORQUE] = torque
     out_channels[CH_VISCOUS] = t_visc
     out_channels[CH_COULOMB] = t_coul
-    out_channels[CH_CORE_C] = tc - _KELVIN
-    out_channels[CH_HOUSING_C] = th - _KELVIN
+    out_channels[CH_CORE_C] = tc - KELVIN
+    out_channels[CH_HOUSING_C] = th - KELVIN
     out_channels[CH_PRESSURE] = p_bulk
     out_channels[CH_AIR_FRACTION] = v_air / v_h
     out_channels[CH_PLATE_POSITION] = xi
@@ -330,6 +331,18 @@ def initial_state(params: UnitParams, temp_K: float) -> np.ndarray:
     x[X_CORE_K] = temp_K
     x[X_HOUSING_K] = temp_K
     return x
+
+
+def stored_heat_J(x_unit: np.ndarray, x0_unit: np.ndarray, params: UnitParams) -> float:
+    """Heat stored in the unit between the states ``x0_unit`` and ``x_unit`` [J]: the thermal
+    masses of its model level times the temperature changes (adiabatic: eq. 5.20's core with
+    the drum; full: core and housing, eq. 5.62, 5.63)."""
+    d_core = float(x_unit[X_CORE_K] - x0_unit[X_CORE_K])
+    if params.model == MODEL_ADIABATIC:
+        return params.adiabatic_heat_capacity_JpK * d_core
+    return params.core_heat_capacity_JpK * d_core + params.housing_heat_capacity_JpK * float(
+        x_unit[X_HOUSING_K] - x0_unit[X_HOUSING_K]
+    )
 
 
 def evaluate(dw_radps: float, x_unit: np.ndarray, params: UnitParams) -> tuple[float, np.ndarray, dict]:

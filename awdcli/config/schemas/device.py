@@ -5,18 +5,28 @@ there are two shear surfaces per inner plate and the gap per shear surface is
 (spacer thickness - inner plate thickness) / 2 (VC: (0.9398 - 0.5588) / 2 = 0.1905 mm).
 The filling ratio is a fraction (printed under [%] as 0.86).
 
+Geometry checks (at load time): the inner plates must fit the housing (plate diameter
+``2 r_out`` at most the housing inner diameter), the plate stack (outer plates and spacers,
+``N_outer t_outer + N_spacer t_spacer``) must fit the housing's inner length (length less
+two end walls), and every inner plate runs between two outer plates
+(``N_outer = N_inner + 1``).  A failed check is an input error, unless the file's ``notes``
+name the field (for example ``"housing.inner_diameter_m: ..."``): then it is a warning, for
+a library file whose source data are themselves inconsistent (LSD II in A.2).
+
 Reading: the steel specific heat printed as 4340 J/(kg K) is read as 434 J/(kg K) (one digit
 too many in the OCR; 434 is the value of carbon steel) and written so in the library files.
 """
 
 from __future__ import annotations
 
+import warnings
 from typing import Literal, Optional
 
 from pydantic import Field, computed_field, model_validator
 
 from awdcli.config.schemas.base import Fraction, Model, NonNegative, Positive, PositiveInt
 from awdcli.config.units import DEG
+from awdcli.errors import DataWarning
 
 
 class InnerPlateConfig(Model):
@@ -73,6 +83,11 @@ class HousingConfig(Model):
     mass_kg: Positive = Field(description="mass of housing and hub [kg]")
     conduction_coefficient_W_per_m2K: Positive
     convection_coefficient_W_per_m2K: Positive
+    pressure_rating_Pa: Positive = Field(
+        100.0e5,
+        description="pressure rating of the housing, absolute [Pa]: a run whose bulk pressure exceeds it "
+        "records a limit event (default 100 bar, assumed; not thesis data)",
+    )
 
     @model_validator(mode="after")
     def _diameters(self) -> "HousingConfig":
@@ -116,6 +131,36 @@ class DeviceConfig(Model):
             raise ValueError("spacer.thickness_m must exceed inner_plate.thickness_m (no gap)")
         if not self.inner_plate.slot_inner_radius_m < self.inner_plate.outer_radius_m:
             raise ValueError("inner_plate.slot_inner_radius_m must be below inner_plate.outer_radius_m")
+        return self
+
+    def geometry_problems(self) -> list[tuple[str, str]]:
+        """Geometry checks of the module docstring: ``(field, problem)`` for each that fails."""
+        ip, op, sp, h = self.inner_plate, self.outer_plate, self.spacer, self.housing
+        out = []
+        if 2.0 * ip.outer_radius_m > h.inner_diameter_m * (1.0 + 1e-9):
+            out.append(("housing.inner_diameter_m", f"{h.inner_diameter_m:g} m is below the inner plate diameter "
+                        f"{2.0 * ip.outer_radius_m:g} m (2 x inner_plate.outer_radius_m)"))
+        stack = op.count * op.thickness_m + sp.count * sp.thickness_m
+        room = h.length_m - 2.0 * h.end_wall_thickness_m
+        if stack > room + 1e-6:
+            out.append(("housing.length_m", f"the plate stack ({op.count} outer plates and {sp.count} spacers, "
+                        f"{stack * 1e3:.3f} mm) does not fit the housing's inner length {room * 1e3:.3f} mm "
+                        "(length less two end walls)"))
+        if op.count != ip.count + 1:
+            out.append(("outer_plate.count", f"{op.count} outer plates for {ip.count} inner plates "
+                        "(each inner plate runs between two outer plates: expected inner count + 1)"))
+        return out
+
+    @model_validator(mode="after")
+    def _geometry(self) -> "DeviceConfig":
+        known = []
+        for name, problem in self.geometry_problems():
+            if not any(name in note for note in self.notes):
+                raise ValueError(f"{name}: {problem}")
+            known.append(f"{name}: {problem}")
+        if known:
+            warnings.warn(f"device {self.name}: inconsistent geometry, acknowledged in its notes: " + "; ".join(known),
+                          DataWarning, stacklevel=2)
         return self
 
     @computed_field

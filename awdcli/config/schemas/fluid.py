@@ -44,6 +44,11 @@ class FluidConfig(Model):
     bulk_modulus_Pa: Positive = Field(description="bulk modulus [Pa]")
     thermal_conductivity_W_per_mK: Positive = Field(description="thermal conductivity [W/(m K)]")
     specific_heat_J_per_kgK: Positive = Field(description="specific heat [J/(kg K)]")
+    max_service_temp_C: Finite = Field(
+        250.0, gt=0.0, lt=1000.0,
+        description="maximum service temperature [C]: a run whose core exceeds it records a limit event "
+        "(default 250 C, the short-term limit of a silicone fluid sealed from air; not thesis data)",
+    )
 
     @model_validator(mode="after")
     def _law(self) -> "FluidConfig":

@@ -25,3 +25,6 @@ class SolverConfig(Model):
     max_step_s: Optional[Positive] = Field(None, description="largest solve_ivp step [s]")
     output_step_s: Positive = Field(0.01, description="sampling interval of the output channels [s]")
     max_duration_s: Positive = Field(600.0, description="upper limit of a manoeuvre's simulated duration [s]")
+    stop_at_limit: bool = Field(
+        False, description="end the result at the first visco-lock limit event (fluid temperature, housing pressure)"
+    )

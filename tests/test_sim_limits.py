@@ -1,0 +1,46 @@
+"""Vehicle runs: visco-lock limit events from the output channels, and the summary column."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from awdcli.config import load_device, load_fluid
+from awdcli.sim.limits import describe_limit_events, unit_limit_events
+from awdcli.visco.params import from_config
+
+
+def test_first_sample_above_each_limit_is_an_event():
+    up = from_config(load_device("vc"), load_fluid("vc"), max_temp_K=150.0 + 273.15, max_pressure_Pa=20e5)
+    ch = pd.DataFrame({
+        "time_s": [0.0, 1.0, 2.0, 3.0],
+        "device_core_temp_centre_C": [100.0, 149.0, 151.0, 170.0],
+        "device_pressure_centre_Pa": [1e5, 1e5, 1e5, 1e5],
+        "device_core_temp_rear_C": [20.0, 20.0, 20.0, 20.0],
+        "device_pressure_rear_Pa": [1e5, 25e5, 30e5, 1e5],
+    })
+    ev = unit_limit_events(ch, ("centre", "rear"), (up, up))
+    assert ev == [
+        {"time_s": 1.0, "quantity": "device_pressure_rear_Pa", "value": 25e5, "limit": 20e5},
+        {"time_s": 2.0, "quantity": "device_core_temp_centre_C", "value": 151.0, "limit": pytest.approx(150.0)},
+    ]
+    assert unit_limit_events(ch, ("centre",), None) == []
+    text = describe_limit_events(ev)
+    assert "device_pressure_rear_Pa" in text and "2.00 s" in text
+    assert describe_limit_events([]) == ""
+
+
+def test_summary_table_has_a_limit_events_column():
+    from types import SimpleNamespace
+
+    from awdcli.study.runner import CaseOutcome
+    from awdcli.study.tables import summary_table
+
+    ev = [{"time_s": 4.0, "quantity": "device_core_temp_centre_C", "value": 260.0, "limit": 250.0}]
+    study = SimpleNamespace(spec=SimpleNamespace(matrix={}),
+                            cases=[SimpleNamespace(case_id="a", varied={}, descriptors={}, case_hash="0" * 16),
+                                   SimpleNamespace(case_id="b", varied={}, descriptors={}, case_hash="1" * 16)])
+    outs = [CaseOutcome("a", "0" * 16, "ok", meta={"limit_events": ev}), CaseOutcome("b", "1" * 16, "ok")]
+    df = summary_table(study, outs)
+    assert "device_core_temp_centre_C 260 above 250 at 4.00 s" == df.loc[0, "limit_events"]
+    assert df.loc[1, "limit_events"] == ""

@@ -57,7 +57,7 @@ def test_higher_start_temperature_lowers_the_torque_capacity():
 
 def test_vc_humps_before_the_voids_fill_under_eq_5_58_alone():
     # the thesis's final phase needs the voids filled (5.6.2); with eq. 5.58 alone the plates
-    # reach the stop during the ramp, far below the fill temperature (about 195 C)
+    # reach the stop during the ramp, far below the fill temperature (205 C)
     p = from_config(load_device("vc"), load_fluid("vc"))
     t, w = parse_segments("ramp:100:10,hold:5")
     r = run_rig(p, t, w, 26.0 + 273.15)

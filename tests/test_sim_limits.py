@@ -44,3 +44,26 @@ def test_summary_table_has_a_limit_events_column():
     df = summary_table(study, outs)
     assert "device_core_temp_centre_C 260 above 250 at 4.00 s" == df.loc[0, "limit_events"]
     assert df.loc[1, "limit_events"] == ""
+
+
+def test_vehicle_run_records_limit_events_and_can_stop(tmp_path):
+    from awdcli.config import load_case
+    from awdcli.manoeuvres.simulate import run_case
+
+    fluid = tmp_path / "touchy.yaml"
+    fluid.write_text("kind: fluid\nbase: vc\nname: touchy\nmax_service_temp_C: 20.001\n")
+    doc = {
+        "vehicle": "defender110", "soil": "clay", "layout": "O-VC-O", "fluids": {"centre": str(fluid)},
+        "manoeuvre": {"type": "acceleration", "duration_s": 0.6, "initial_speed_kmh": 20.0},
+        "solver": {"method": "rk4", "output_step_s": 0.05},
+    }
+    r = run_case(load_case(doc))
+    ev = r.meta["limit_events"]
+    assert [e["quantity"] for e in ev] == ["device_core_temp_centre_C"]
+    assert ev[0]["value"] > 20.001 and ev[0]["limit"] == pytest.approx(20.001)
+    first = r.channels.loc[r.channels["device_core_temp_centre_C"] > 20.001, "time_s"].iloc[0]
+    assert ev[0]["time_s"] == first < 0.6
+    doc["solver"]["stop_at_limit"] = True
+    s = run_case(load_case(doc))
+    assert s.meta["terminated"] == "device limit reached"
+    assert s.channels["time_s"].iloc[-1] == pytest.approx(first)

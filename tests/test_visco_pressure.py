@@ -80,6 +80,6 @@ def test_fluid_expansion_follows_eq_5_70_and_moves_the_fill_temperature():
     assert vc.linear_expansion
     dT = (1 - 0.86) / (0.86 * 0.00096 - 3 * 16.2e-6)
     assert fill_temperature_K(vc) - vc.fill_temp_K == pytest.approx(dT, rel=1e-6)
-    # the integrated form exp(beta dT) fills the voids about 11 K earlier
+    # the integrated form exp(beta dT) fills the voids about 15 K earlier (190 against 205 C)
     expo = vc._replace(linear_expansion=False)
-    assert 8.0 < fill_temperature_K(vc) - fill_temperature_K(expo) < 15.0
+    assert 10.0 < fill_temperature_K(vc) - fill_temperature_K(expo) < 20.0

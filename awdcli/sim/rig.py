@@ -96,7 +96,9 @@ class RigResult:
     heat_out_J : float
         Heat that left the unit [J].
     meta : dict
-        Model level, step, wall time, hump onset time (or None).
+        Model level, step, steps taken, wall time, hump onset time (or None), drive torque
+        limit, ``events`` (limits crossed), ``stopped_at_limit``, ``max_substeps`` and
+        ``converged`` (step control).
     """
 
     table: pd.DataFrame

@@ -47,7 +47,8 @@ Thermal model by level
 Step size: the plate position relaxes with a rate that grows with the slip, about
 ``9 |dw|`` [1/s] per [rad/s] for the appendix A units (LSD II, near contact).  An explicit
 fixed-step scheme (RK4) is stable while ``dt * 9 |dw| < 2.5``, i.e. up to about 280 rad/s of
-slip at 1 ms; the thermal states are far slower.
+slip at 1 ms for the LSD II (the VC relaxes faster); the thermal states are far slower.  The
+rig (:mod:`awdcli.sim.rig`) therefore splits its steps by the measured relaxation rate.
 
 Bulk pressure (:mod:`awdcli.visco.pressure`), tab twist, axial plate motion and Coulomb
 torque (:mod:`awdcli.visco.hump`) are active at the full level only; at the other

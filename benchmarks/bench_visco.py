@@ -15,7 +15,7 @@ import numba
 import numpy as np
 
 from awdcli.config import load_device, load_fluid
-from awdcli.manoeuvres.rig_profile import load_profile
+from awdcli.manoeuvres.rig_profile import load_profile, parse_segments
 from awdcli.sim.rig import run_rig
 from awdcli.visco.params import MODEL_LEVELS, from_config
 from awdcli.visco.unit import (
@@ -86,6 +86,13 @@ def main() -> None:
         run_rig(p, t, w, 299.15)
         walls.append(time.perf_counter() - t0)
     print(f"default rig run (lsd2, full, 45 s, 45000 RK4 steps): {min(walls):.3f} s wall")
+    vc = from_config(load_device("vc"), load_fluid("vc"), model="full")
+    for label, prof, limit in (("vc hump, ramp:100:10,hold:590, drive limit 500 N m", "ramp:100:10,hold:590", 500.0),
+                               ("vc at 5000 rpm, ramp:5000:1,hold:1 (step control)", "ramp:5000:1,hold:1", None)):
+        t, w = parse_segments(prof)
+        t0 = time.perf_counter()
+        r = run_rig(vc, t, w, 299.15, output_dt_s=0.25, drive_torque_limit_Nm=limit)
+        print(f"{label}: {time.perf_counter() - t0:.2f} s wall, up to {r.meta['max_substeps']} sub-steps per step")
 
 
 if __name__ == "__main__":

@@ -15,8 +15,10 @@ configurations.  Derived quantities are computed once here:
 * inner plate tabs: ``N_tab`` tabs between the slot inner radius and the plate's outer
   radius; tab width (tangential) ``2 gamma r_mean - d_slot`` with the tab angle
   ``2 gamma`` (24 tabs x 15 deg = 360 deg), tab length (radial) ``r_out - r_slot``;
-* core heat capacity: all plates and spacers (steel) plus the fluid (eq. 5.20);
-  housing heat capacity: housing and hub mass (steel);
+* core heat capacity of the full level: all plates and spacers (steel) plus the fluid
+  (eq. 5.59-5.63); housing heat capacity: housing and hub mass (steel); thermal mass of the
+  adiabatic level: core and housing together, eq. 5.20, whose symbol list (thesis line 5478)
+  reads "the steel core including the plates and the drum";
 * conductance core -> housing: conduction coefficient [W/(m^2 K)] times the housing's
   inner wetted area (inner cylinder and two end walls less the hub); housing -> air:
   convection coefficient times the outer surface (cylinder and two end discs)

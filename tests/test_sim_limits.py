@@ -67,3 +67,36 @@ def test_vehicle_run_records_limit_events_and_can_stop(tmp_path):
     s = run_case(load_case(doc))
     assert s.meta["terminated"] == "device limit reached"
     assert s.channels["time_s"].iloc[-1] == pytest.approx(first)
+
+
+def limit_run_case(case):
+    """The toy case runner of the study tests, with a limit event at 16 km/h."""
+    from test_study_runners import _get, toy_run_case
+
+    res = toy_run_case(case)
+    if float(_get(case, "manoeuvre", "speed_kmh") or 15.0) == 16.0:
+        res.meta["limit_events"] = [{"time_s": 2.5, "quantity": "device_pressure_centre_Pa", "value": 1.2e7,
+                                     "limit": 1.0e7}]
+    return res
+
+
+def test_study_marks_the_case_and_warns(tmp_path, capsys):
+    import shutil
+    from pathlib import Path
+
+    from awdcli.study.engine import run_study
+    from awdcli.study.executors import SerialExecutor
+    from awdcli.study.load import prepare_study_file
+
+    root = Path(__file__).resolve().parents[1]
+    shutil.copy(root / "soils" / "clay.yaml", tmp_path / "mysoil.yaml")
+    p = tmp_path / "study.yaml"
+    p.write_text("kind: study\nname: toy\nbase:\n  vehicle: defender110\n  soil: mysoil.yaml\n  layout: O-L-O\n"
+                 "  manoeuvre: {type: drawbar_pull}\nmatrix:\n  manoeuvre.speed_kmh: [15, 16]\n")
+    st = prepare_study_file(p, runner="test_sim_limits:limit_run_case")
+    res = run_study(st, tmp_path / "out", SerialExecutor(), progress=False, figures=False)
+    s = res.summary.set_index("case_id")
+    marked = s["limit_events"]
+    assert marked.str.contains("device_pressure_centre_Pa").sum() == 1 and (marked == "").sum() == 1
+    err = capsys.readouterr().err
+    assert "warning: case" in err and "device_pressure_centre_Pa 1.2e+07 above 1e+07 at 2.50 s" in err

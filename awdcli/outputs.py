@@ -8,6 +8,7 @@ truncated file that looks complete.
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from contextlib import contextmanager
@@ -40,7 +41,25 @@ def write_text(path: str | os.PathLike, text: str) -> Path:
 
 def write_json(path: str | os.PathLike, data: Any) -> Path:
     """Write ``data`` as indented JSON atomically."""
-    return write_text(path, json.dumps(data, indent=2, default=_json_default) + "\n")
+    return write_text(path, json_text(data) + "\n")
+
+
+def json_text(data: Any, indent: int | None = 2) -> str:
+    """``data`` as strict JSON: NaN and infinities become ``null`` (JSON has no such numbers)."""
+    return json.dumps(_finite(data), indent=indent, default=_json_default, allow_nan=False)
+
+
+def _finite(obj: Any) -> Any:
+    """A copy of ``obj`` with every non-finite float (also in numpy values) replaced by None."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    if type(obj).__module__ == "numpy":
+        return _finite(_json_default(obj))
+    return obj
 
 
 def write_table(df, path: str | os.PathLike) -> Path:

@@ -7,13 +7,16 @@ function; :data:`COMMAND_MODULES` lists them in the order ``--help`` shows them.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
+import warnings
 from typing import Optional
 
 import typer
 from typer.core import TyperGroup
 
 from awdcli import __version__
+from awdcli.cli.command_class import AwdContext, apply_command_class, check_finite
 
 COMMAND_MODULES: list[str] = [
     "run",
@@ -30,6 +33,13 @@ COMMAND_MODULES: list[str] = [
 class OneLineErrorGroup(TyperGroup):
     """Root group whose usage errors follow the error contract: one line, exit code 2."""
 
+    context_class = AwdContext
+
+    def parse_args(self, ctx, args):
+        rest = super().parse_args(ctx, args)
+        check_finite(self, ctx)
+        return rest
+
     def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
         if not standalone_mode:
             return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
@@ -41,6 +51,10 @@ class OneLineErrorGroup(TyperGroup):
         except Exception as exc:
             if not hasattr(exc, "format_message") or not hasattr(exc, "exit_code"):
                 raise
+            if type(exc).__name__ == "NoArgsIsHelpError":
+                # a group called without its command: the help screen, as click does (exit 2)
+                print(exc.format_message(), file=sys.stderr)
+                sys.exit(exc.exit_code)
             ctx = getattr(exc, "ctx", None)
             where = f"{ctx.command_path}: " if ctx is not None else ""
             message = " ".join(str(exc.format_message()).split())
@@ -58,6 +72,10 @@ app = typer.Typer(
     ),
     no_args_is_help=True,
     add_completion=False,
+    # help texts are plain text: units like [m] and examples like ramp:100:10 are shown as
+    # written (rich markup would read them as style tags and emoji codes); the root's mode
+    # applies to every command and sub-group
+    rich_markup_mode=None,
     pretty_exceptions_enable=False,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
@@ -79,10 +97,27 @@ def root(
 ) -> None:
     """awdcli: AWD off-road vehicle studies on soft soil."""
     ctx.obj = {"debug": debug}
+    if not debug:
+        quiet_library_warnings()
+
+
+#: Warnings asked for by the user (``-W``, ``PYTHONWARNINGS``) when awdcli started.
+_USER_WARNINGS = bool(sys.warnoptions or os.environ.get("PYTHONWARNINGS"))
+
+
+def quiet_library_warnings() -> None:
+    """Keep warnings of the libraries (numba, numpy, pandas: deprecations, future changes) off
+    stderr, in this process and in the worker processes it starts; awdcli reports its own
+    messages directly. ``--debug`` and an explicit ``PYTHONWARNINGS`` or ``-W`` keep them."""
+    if _USER_WARNINGS:
+        return
+    warnings.simplefilter("ignore")
+    os.environ["PYTHONWARNINGS"] = "ignore"  # inherited by spawned workers
 
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"awdcli.cli.{_name}").register(app)
+apply_command_class(app)
 
 
 def main() -> None:

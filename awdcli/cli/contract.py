@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import functools
 import importlib
-import json
 import sys
+import tempfile
 import traceback
+from pathlib import Path
 from typing import Any, Callable, TypeVar
 
 import typer
@@ -93,15 +94,53 @@ def handle_errors(func: F) -> F:
         except Exception as exc:  # internal failure
             if debug_enabled():
                 traceback.print_exc()
-            error_line(f"internal error: {type(exc).__name__}: {exc} (run with --debug for details)")
+            hint = "" if debug_enabled() else " (run with --debug for details)"
+            error_line(f"internal error: {type(exc).__name__}: {exc}{hint}")
             raise typer.Exit(code=1) from None
 
     return wrapper  # type: ignore[return-value]
 
 
 def print_json(data: Any) -> None:
-    """Write ``data`` as JSON on stdout (numpy scalars and paths converted)."""
-    from awdcli.outputs import _json_default
+    """Write ``data`` as JSON on stdout (numpy scalars and paths converted, NaN and infinities
+    as ``null``)."""
+    from awdcli.outputs import json_text
 
-    sys.stdout.write(json.dumps(data, indent=2, default=_json_default) + "\n")
+    sys.stdout.write(json_text(data) + "\n")
     sys.stdout.flush()
+
+
+def check_max_cases(value: int) -> None:
+    """``--max-cases`` must be a positive count."""
+    if value < 1:
+        raise InputError(f"must be >= 1, got {value}", "<command line>", "--max-cases")
+
+
+def output_folder(path: Path, option: str = "--out") -> Path:
+    """Check, before any work and without creating anything, that ``path`` can be used (or
+    created) as an output folder.
+
+    Raises
+    ------
+    InputError
+        When ``path`` or a parent exists and is not a folder, or the folder (or the nearest
+        existing parent it would be created in) cannot be written to, naming the path.
+    """
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise InputError(f"{p} exists and is not a folder", "<command line>", option)
+    existing = p
+    while not existing.exists():
+        if existing.parent == existing:
+            break
+        existing = existing.parent
+    if existing.exists() and not existing.is_dir():
+        raise InputError(f"cannot create the folder {p}: {existing} is not a folder", "<command line>", option)
+    try:
+        with tempfile.NamedTemporaryFile(dir=existing, prefix=".awdcli-write-test-"):
+            pass
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        what = f"the folder {p}" if existing == p else f"{existing} (to create {p} in)"
+        raise InputError(f"cannot write to {what}: {reason}", "<command line>", option) from None
+    return p

@@ -8,8 +8,9 @@ from typing import Optional
 
 import typer
 
-from awdcli.cli.contract import handle_errors, print_json
+from awdcli.cli.contract import check_max_cases, handle_errors, output_folder, print_json
 from awdcli.errors import InputError
+from awdcli.study.matrix import MAX_CASES
 
 HELP = (
     "Run a study: every case of its matrix, with metrics, ratings and figures.\n\n"
@@ -25,8 +26,12 @@ HELP = (
 )
 
 
-def _default_out(study: Path) -> Path:
-    return Path("runs") / study.stem
+def default_out(study_name: str) -> Path:
+    """The run directory of a study without ``--out``: ``runs/<study name>``, the study's
+    ``name`` made a safe folder name as case ids are (``layouts-traction``)."""
+    from awdcli.study.spec import study_folder_name
+
+    return Path("runs") / study_folder_name(study_name)
 
 
 def _records(df) -> list[dict]:
@@ -51,6 +56,7 @@ def register(app: typer.Typer) -> None:
         runner: str = typer.Option("awdcli.manoeuvres.simulate:run_case", "--runner", help="Case runner as module:function (default: the simulator)."),
         no_figures: bool = typer.Option(False, "--no-figures", help="Skip the figures."),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display."),
+        max_cases: int = typer.Option(MAX_CASES, "--max-cases", help="Largest study matrix accepted (cases before exclusions)."),
     ) -> None:
         from awdcli.study.engine import run_study
         from awdcli.study.executors import make_executor
@@ -65,9 +71,11 @@ def register(app: typer.Typer) -> None:
             raise InputError(f"must be >= 1, got {jobs}", "<command line>", "--jobs")
         if executor != "dask" and scheduler:
             raise InputError("--scheduler needs --executor dask", "<command line>", "--scheduler")
+        check_max_cases(max_cases)
         load_runner(runner)  # fail early on a bad --runner
-        prepared = prepare_study_file(study, runner=runner, output_format=output_format)
-        out_dir = out or _default_out(study)
+        prepared = prepare_study_file(study, runner=runner, output_format=output_format,
+                                      max_cases=max_cases)
+        out_dir = output_folder(out or default_out(prepared.spec.name))
         ex = make_executor(executor, jobs, scheduler)
         res = run_study(prepared, out_dir, ex, force=force, progress=not quiet, figures=not no_figures)
         counts = {"cases": len(res.summary), "ok": int((res.summary["status"] == "ok").sum()),

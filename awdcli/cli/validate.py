@@ -6,12 +6,13 @@ from pathlib import Path
 
 import typer
 
-from awdcli.cli.contract import error_line, handle_errors
+from awdcli.cli.contract import check_max_cases, error_line, handle_errors
 from awdcli.errors import InputError
+from awdcli.study.matrix import MAX_CASES
 
 HELP = """Validate input files (vehicle, soil, fluid, device, case or study; YAML or TOML).
 
-Each file is loaded with everything it references, overrides applied. Prints `ok FILE` per valid file on stdout and one `error: FILE: FIELD: problem` line per invalid file on stderr. Exit code 0 when every file is valid, 2 otherwise.
+Each file is loaded with everything it references, overrides applied. A case or study file is checked exactly as `awdcli run` checks it before it simulates: every case of the matrix, the exclusions, metric names, ratings and figures, and whether the simulator can run each case (manoeuvre, inertia, drivetrain). Prints `ok FILE` per valid file on stdout and one `error: FILE: FIELD: problem` line per invalid file on stderr. Exit code 0 when every file is valid, 2 otherwise.
 
 Example: awdcli validate vehicles/*.yaml soils/clay.yaml studies/quickstart.yaml
 """
@@ -24,13 +25,20 @@ def register(app: typer.Typer) -> None:
     @handle_errors
     def validate_cmd(
         files: list[Path] = typer.Argument(..., help="Files to validate.", show_default=False),
+        max_cases: int = typer.Option(MAX_CASES, "--max-cases", help="Largest study matrix accepted (cases before exclusions)."),
     ) -> None:
         from awdcli.config import load_any
+        from awdcli.config.files import read_mapping
+        from awdcli.study.load import prepare_study_file
 
+        check_max_cases(max_cases)
         bad = 0
         for path in files:
             try:
-                load_any(path)
+                if read_mapping(path).get("kind") in ("case", "study"):
+                    prepare_study_file(path, max_cases=max_cases)
+                else:
+                    load_any(path)
             except InputError as exc:
                 bad += 1
                 error_line(exc.one_line() if exc.file else InputError(exc.problem, path, exc.field).one_line())

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import re
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -20,8 +21,21 @@ _CACHE: dict[tuple[str, str], dict] = {}
 _CACHE_SIZE = 256
 
 
+#: Most values a YAML document may hold once its aliases are expanded: an alias repeats the
+#: node it names, so a few hundred bytes of nested aliases can stand for billions of values.
+MAX_YAML_VALUES = 1_000_000
+
+#: Floats as YAML 1.2 writes them: the exponent sign is optional (``1.2e3``, ``1e6``, ``.5E-3``).
+#: PyYAML resolves the YAML 1.1 forms only (``1.2e+3``) and would read ``1.2e3`` as text.
+_FLOAT_12 = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")
+
+
 class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
-    """Safe loader (the C parser when available) that rejects duplicate keys in a mapping."""
+    """Safe loader (the C parser when available) that rejects duplicate keys in a mapping and
+    reads YAML 1.2 exponents (``1.2e3``) as numbers."""
+
+
+_UniqueKeyLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789."))
 
 
 def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
@@ -54,12 +68,43 @@ def parse_text(text: str, suffix: str, file: object) -> Any:
         except tomllib.TOMLDecodeError as exc:
             raise InputError(f"TOML syntax error: {exc}", file=file) from None
     try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - safe loader subclass
+        loader = _UniqueKeyLoader(text)
+        try:
+            node = loader.get_single_node()
+            if node is None:
+                return None
+            if _expanded_size(node) > MAX_YAML_VALUES:
+                raise InputError(f"YAML aliases expand to more than {MAX_YAML_VALUES:,} values",
+                                 file=file)
+            return loader.construct_document(node)
+        finally:
+            loader.dispose()
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
         problem = getattr(exc, "problem", None) or str(exc)
         raise InputError(f"YAML syntax error{where}: {problem}", file=file) from None
+
+
+def _expanded_size(root: yaml.Node) -> int:
+    """Number of values of a composed YAML document with every alias expanded (counted, not built)."""
+    sizes: dict[int, int] = {}
+    pending: list[tuple[yaml.Node, bool]] = [(root, False)]
+    while pending:  # post-order walk; an alias is the same node object reached twice
+        node, children_done = pending.pop()
+        if id(node) in sizes:
+            continue
+        if isinstance(node, yaml.ScalarNode):
+            sizes[id(node)] = 1
+            continue
+        children = ([n for pair in node.value for n in pair] if isinstance(node, yaml.MappingNode)
+                    else list(node.value))
+        if children_done:
+            sizes[id(node)] = 1 + sum(sizes.get(id(c), 0) for c in children)
+        else:
+            pending.append((node, True))
+            pending.extend((c, False) for c in children if id(c) not in sizes)
+    return sizes[id(root)]
 
 
 def read_mapping(path: str | Path) -> dict[str, Any]:
@@ -75,8 +120,10 @@ def read_mapping(path: str | Path) -> dict[str, Any]:
     suffix = p.suffix.lower()
     if not p.exists():
         raise InputError("file not found", file=p)
-    if not p.is_file():
+    if p.is_dir():
         raise InputError("is a folder, not a file", file=p)
+    if not p.is_file():
+        raise InputError("is not a regular file (a device, pipe or socket)", file=p)
     if suffix not in EXTENSIONS:
         raise InputError(f"unsupported file type {p.suffix or '(none)'!r}: use .yaml, .yml or .toml", file=p)
     try:

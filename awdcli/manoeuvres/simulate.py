@@ -1,16 +1,21 @@
 """Simulate one case: its manoeuvre compiled into stages, then integrated.
 
 ``run_case(case, progress=None) -> SimResult`` is the default case runner of a study
-(``awdcli.manoeuvres.simulate:run_case``).
+(``awdcli.manoeuvres.simulate:run_case``); ``check_case(case)`` (also ``run_case.check``) is
+its pre-check: everything ``run_case`` checks before integrating, without integrating;
+``warm_up(case)`` (also ``run_case.warm_up``) loads the compiled kernels a case uses, compiling
+them on the first run of an installation, by simulating a few steps of it.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Callable, Optional
 
 from awdcli.manoeuvres.plan import plan_manoeuvre
 from awdcli.sim.result import SimResult
+from awdcli.sim.build import build_model
 from awdcli.sim.run import run_stages
 
 
@@ -29,4 +34,44 @@ def run_case(case, progress: Optional[Callable[[float, float], None]] = None) ->
     return run_stages(case, stages, progress, t_wall=t_wall)
 
 
-__all__ = ["run_case"]
+def check_case(case) -> None:
+    """Check that ``case`` can be simulated, without simulating it.
+
+    Plans the manoeuvre (speeds, gears and steer angles the vehicle can drive) and builds the
+    physical parameters of every stage (positive-definite inertia, axle loads, drivetrain,
+    devices, tyres, soil), as :func:`run_case` does before it integrates.
+
+    Raises
+    ------
+    awdcli.errors.InputError
+        For the first problem found.
+    """
+    for stage in plan_manoeuvre(case.manoeuvre, case.vehicle):
+        build_model(case, stage)
+
+
+#: Simulated time of the warm-up run [s]: a few output samples, every kernel called once.
+WARM_UP_S = 0.02
+
+
+def warm_up(case) -> None:
+    """Load the compiled kernels ``case`` needs (compiling them if this is the first run).
+
+    Simulates the first stage of the case's manoeuvre for :data:`WARM_UP_S` with the case's
+    solver, which calls every kernel of the simulation, so that a study can compile them once,
+    visibly, before its cases run (and before their timings start).
+
+    Raises
+    ------
+    awdcli.errors.AwdcliError
+        As :func:`run_case` would for this case.
+    """
+    stages = plan_manoeuvre(case.manoeuvre, case.vehicle)
+    first = dataclasses.replace(stages[0], duration_s=min(float(stages[0].duration_s), WARM_UP_S))
+    run_stages(case, [first])
+
+
+run_case.check = check_case  # type: ignore[attr-defined]
+run_case.warm_up = warm_up  # type: ignore[attr-defined]
+
+__all__ = ["run_case", "check_case", "warm_up"]

@@ -26,6 +26,7 @@ from awdcli.errors import SimulationError
 from awdcli.sim.driver import SPEED_OPEN, XD_INTEGRAL
 from awdcli.sim import channels as C
 from awdcli.sim.build import Model, build_model
+from awdcli.sim.compile_watch import CompileWatch
 from awdcli.sim.equilibrium import static_equilibrium
 from awdcli.sim.integrate import integrate_ivp, integrate_rk4
 from awdcli.sim.model import CONTACT_TERRA, IX_DRIVER, rhs_eval
@@ -124,7 +125,9 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
         Progress callback in simulated seconds.
     t_wall : float, optional
         ``time.perf_counter()`` when the case started (default: now); the wall time in
-        ``meta`` counts from it.
+        ``meta`` counts from it, without the time spent compiling kernels on their first use
+        (``meta["compile_s"]``), so that ``wall_time_s`` and ``real_time_factor`` measure the
+        simulation.
 
     Returns
     -------
@@ -138,6 +141,16 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
     """
     if t_wall is None:
         t_wall = time.perf_counter()
+    with CompileWatch() as compiling:
+        result = _run_stages(case, stages, progress)
+    wall = max(time.perf_counter() - t_wall - compiling.seconds, 1e-9)
+    sim_s = result.meta["duration_s"]
+    result.meta.update({"wall_time_s": wall, "compile_s": compiling.seconds,
+                        "real_time_factor": sim_s / wall})
+    return result
+
+
+def _run_stages(case, stages: list[Stage], progress) -> SimResult:
     total = float(sum(s.duration_s for s in stages))
     frames = []
     events: list[dict] = []
@@ -164,7 +177,6 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
                      "start_s": offset, "end_s": offset + t_end})
         offset += t_end
     channels = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
-    wall = time.perf_counter() - t_wall
     sim_s = float(offset)
     solver = case.solver
     meta = {
@@ -174,9 +186,7 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
                    "atol": solver.atol if solver.method != "rk4" else None,
                    "output_step_s": solver.output_step_s},
         "events": events,
-        "wall_time_s": wall,
         "duration_s": sim_s,
-        "real_time_factor": sim_s / wall if wall > 0 else float("inf"),
         "terminated": terminated,
         "n_rhs": int(n_rhs),
         "stages": info,

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import datetime as _dt
+import os
+import shutil
 import sys
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional
@@ -15,8 +18,8 @@ from awdcli import __version__
 from awdcli.metrics import compute_metrics
 from awdcli.outputs import write_table, write_text
 from awdcli.study.hashing import canonical
-from awdcli.study.progress import StudyProgress
-from awdcli.study.runner import CaseOutcome, CaseTask, runner_name
+from awdcli.study.progress import StudyProgress, compile_notice
+from awdcli.study.runner import CaseOutcome, CaseTask, runner_name, warm_up
 from awdcli.study.spec import PreparedCase, PreparedStudy
 from awdcli.study.store import RunDir
 from awdcli.study.tables import ratings_table, summary_table
@@ -144,7 +147,18 @@ def run_study(
         else:
             todo.append(CaseTask(c.case_id, c.case_hash, c.resolved, study.runner, c.request, c.context))
     n_cached = len(outcomes)
-    prog = StudyProgress(len(todo), getattr(executor, "slots", 1), cached=n_cached, enabled=progress)
+    if todo:
+        # the kernels are compiled (first run) or loaded here, once and visibly, not by every
+        # worker in silence inside its first case
+        with compile_notice(enabled=progress):
+            warm_up(study.runner, todo[0].case)
+    files: dict[str, str] = {}
+    progress_dir = tempfile.mkdtemp(prefix="awdcli-progress-") if progress and todo else None
+    if progress_dir is not None:
+        for i, t in enumerate(todo):
+            t.progress_file = files[t.case_id] = os.path.join(progress_dir, f"{i}.txt")
+    prog = StudyProgress(len(todo), getattr(executor, "slots", 1), cached=n_cached, enabled=progress,
+                         progress_files=files)
     fmt = study.spec.output_format
     try:
         for oc in executor.run(todo):
@@ -155,6 +169,8 @@ def run_study(
             prog.case_done(oc.case_id, oc.status, oc.wall_time_s)
     finally:
         prog.close()
+        if progress_dir is not None:
+            shutil.rmtree(progress_dir, ignore_errors=True)
     ordered = [outcomes[c.case_id] for c in study.cases]
     if progress:
         _print_notes(ordered)

@@ -7,7 +7,9 @@ from typing import Any, Optional
 
 from awdcli.config import CaseConfig, StudyConfig, load_study
 from awdcli.metrics import MetricContext
-from awdcli.study.runner import DEFAULT_RUNNER, Runner
+from awdcli.errors import InputError
+from awdcli.study.matrix import MAX_CASES, MatrixError, check_size
+from awdcli.study.runner import DEFAULT_RUNNER, Runner, runner_check
 from awdcli.study.spec import PreparedStudy, StudySpec, prepare
 
 
@@ -55,8 +57,11 @@ def spec_from_config(study: StudyConfig) -> StudySpec:
     )
 
 
-def load_study_or_case(path: str | Path) -> StudyConfig:
-    """A study file, or a case file run as a study of one case (named after the file)."""
+def load_study_or_case(path: str | Path, max_cases: int = MAX_CASES) -> StudyConfig:
+    """A study file, or a case file run as a study of one case (named after the file).
+
+    A matrix of more than ``max_cases`` combinations is refused before anything is resolved.
+    """
     from awdcli.config import study_from_mapping
     from awdcli.config.files import read_mapping
 
@@ -65,19 +70,30 @@ def load_study_or_case(path: str | Path) -> StudyConfig:
     if data.get("kind") == "case":
         return study_from_mapping({"kind": "study", "name": str(data.get("name") or p.stem),
                                    "base": p.name}, p.parent, p)
+    matrix, zips = data.get("matrix"), data.get("zip")
+    if isinstance(matrix, dict):
+        try:
+            check_size(matrix, zips if isinstance(zips, list) else (), max_cases)
+        except MatrixError as exc:
+            raise InputError(exc.problem, p, exc.field) from None
     return load_study(p)
 
 
 def prepare_study_file(path: str | Path, runner: Runner = DEFAULT_RUNNER,
-                       output_format: Optional[str] = None) -> PreparedStudy:
+                       output_format: Optional[str] = None, max_cases: int = MAX_CASES) -> PreparedStudy:
     """Load, validate and prepare every case of a study file (or of a single case file).
+
+    Every check that can be made without simulating is made here, for ``awdcli validate`` and
+    ``awdcli run`` alike: the study's own (matrix, exclusions, metrics, ratings, figures), every
+    case's configuration and the runner's pre-check of each case (the default simulator plans
+    the manoeuvre and builds the physical parameters).
 
     Raises
     ------
     awdcli.errors.InputError
         For any bad input, naming the file and the field (and the case).
     """
-    study = load_study_or_case(path)
+    study = load_study_or_case(path, max_cases)
     spec = spec_from_config(study)
     if output_format:
         from dataclasses import replace
@@ -87,4 +103,5 @@ def prepare_study_file(path: str | Path, runner: Runner = DEFAULT_RUNNER,
     def resolve(case_spec: dict, values: dict, case_id: str) -> CaseConfig:
         return study.case_with(values, name=case_id)
 
-    return prepare(spec, resolve, context_from_case, runner)
+    return prepare(spec, resolve, context_from_case, runner, max_cases=max_cases,
+                   check=runner_check(runner))

@@ -39,6 +39,43 @@ class CasePoint:
         return dict(self.values)
 
 
+#: Most cases a study may expand to unless the limit is raised (``--max-cases``): every case
+#: is resolved and checked before anything runs, and each costs memory and time.
+MAX_CASES = 5000
+
+
+def matrix_size(matrix: Mapping[str, Sequence[Any]] | None, zip_groups: Sequence[Sequence[str]] = ()) -> int:
+    """Number of combinations of ``matrix`` before exclusions, counted without expanding it.
+
+    Keys of one ``zip`` group count once (the length of their lists); a malformed matrix is
+    counted as far as it can be (:func:`expand` reports its problems).
+    """
+    matrix = dict(matrix or {})
+    zipped: dict[str, int] = {}
+    for gi, group in enumerate(zip_groups or ()):
+        for k in group if isinstance(group, (list, tuple)) else ():
+            zipped.setdefault(k, gi)
+    n = 1
+    seen_groups: set[int] = set()
+    for k, vals in matrix.items():
+        size = len(vals) if isinstance(vals, (list, tuple)) else 1
+        gi = zipped.get(k)
+        if gi is not None:
+            if gi in seen_groups:
+                continue
+            seen_groups.add(gi)
+        n *= max(size, 1)
+    return n
+
+
+def check_size(matrix, zip_groups, max_cases: int, field: str = "matrix") -> None:
+    """Raise :class:`MatrixError` when the matrix has more than ``max_cases`` combinations."""
+    n = matrix_size(matrix, zip_groups)
+    if n > max_cases:
+        raise MatrixError(f"the matrix has {n:,} combinations, more than the limit of "
+                          f"{max_cases:,} cases (raise it with --max-cases)", field)
+
+
 def _matches(point: Mapping[str, Any], rule: Mapping[str, Any]) -> bool:
     for k, v in rule.items():
         if k not in point:
@@ -184,7 +221,15 @@ def _part(key: str, value: Any) -> str:
     label = value_label(value)
     if "." in key or not isinstance(value, (str, Mapping)):
         label = f"{key.rsplit('.', 1)[-1]}{label}"
-    return _SAFE.sub("-", label).strip("-") or "x"
+    return safe_label(label) or "x"
+
+
+def safe_label(text: str) -> str:
+    """``text`` as a file name part: characters other than letters, digits and ``.@+-`` become
+    ``-``, no leading or trailing ``-``; a text of dots only (``.``, ``..``: the folder itself or
+    its parent as a path) becomes empty."""
+    out = _SAFE.sub("-", text).strip("-")
+    return "" if not out.strip(".") else out
 
 
 def case_ids(points: Sequence[CasePoint], base_name: str = "base") -> list[str]:

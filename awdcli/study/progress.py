@@ -1,13 +1,88 @@
-"""Progress of a study on stderr: cases done, running, failed, elapsed and time left.
+"""Progress of a study on stderr: the kernel compilation of a first run, cases done, running
+(each in simulated seconds), failed, elapsed and time left.
 
-On a terminal a live rich progress bar; otherwise one line per finished case (for logs).
+On a terminal a live rich display; otherwise lines (for logs): one per finished case and, while
+cases run, one every :data:`LOG_EVERY_S` with the simulated seconds of each running case.
+
+Running cases report their simulated seconds through small files in a folder the study
+creates (:class:`awdcli.study.runner.ProgressFile`); a thread of the display reads them.
 """
 
 from __future__ import annotations
 
+import os
 import sys
+import threading
 import time
-from typing import Optional
+from contextlib import contextmanager
+from typing import Iterator, Optional
+
+#: Seconds between the progress lines of running cases when stderr is not a terminal.
+LOG_EVERY_S = 15.0
+
+#: Seconds between two readings of the running cases' progress files.
+POLL_S = 0.5
+
+COMPILING = "compiling numerical kernels (first run only)"
+
+
+def _console(stream):
+    from rich.console import Console
+
+    return Console(file=stream, stderr=stream is sys.stderr, highlight=False)
+
+
+def _fmt(seconds: Optional[float]) -> str:
+    if seconds is None:
+        return "?"
+    seconds = int(round(seconds))
+    return f"{seconds // 60}:{seconds % 60:02d}"
+
+
+@contextmanager
+def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
+    """Show the compilation of numerical kernels that happens inside the block, if any.
+
+    Nothing is shown when every kernel comes from the cache. Otherwise, from the first kernel
+    on: on a terminal a live line (kernels compiled, the one compiling, elapsed time); in a
+    log a line when it starts and one when it ends.
+    """
+    if not enabled:
+        yield
+        return
+    from awdcli.sim.compile_watch import CompileWatch
+
+    stream = stream or sys.stderr
+    state: dict = {}
+
+    def on_compile(name: str, count: int) -> None:
+        if not state:
+            state["t0"] = time.monotonic()
+            console = _console(stream)
+            if console.is_terminal:
+                from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+                bar = Progress(SpinnerColumn(), TextColumn(COMPILING), TimeElapsedColumn(),
+                               TextColumn("{task.completed} kernels  {task.fields[name]}"),
+                               console=console, transient=True)
+                bar.start()
+                state["bar"], state["task"] = bar, bar.add_task(COMPILING, total=None, name="")
+            else:
+                print(f"{COMPILING}: about a minute of CPU time, cached for later runs ...",
+                      file=stream, flush=True)
+        if "bar" in state:
+            state["bar"].update(state["task"], completed=count, name=name.rsplit(".", 1)[-1])
+
+    watch = CompileWatch(on_compile)
+    try:
+        with watch:
+            yield
+    finally:
+        if "bar" in state:
+            state["bar"].stop()
+        if state:
+            print(f"compiled {watch.count} numerical kernels in {watch.seconds:.0f} s "
+                  "(cached for later runs)", file=stream, flush=True)
 
 
 class StudyProgress:
@@ -23,10 +98,13 @@ class StudyProgress:
         Cases taken from the cache (shown once).
     enabled : bool
         False for no output at all.
+    progress_files : dict, optional
+        Case id -> file in which the running case reports ``done_s total_s`` (simulated
+        seconds); read by a thread while the display is open.
     """
 
     def __init__(self, total: int, slots: int, cached: int = 0, enabled: bool = True,
-                 stream=None):
+                 stream=None, progress_files: Optional[dict[str, str]] = None):
         self.total = total
         self.slots = max(slots, 1)
         self.cached = cached
@@ -35,66 +113,133 @@ class StudyProgress:
         self.enabled = enabled
         self.stream = stream or sys.stderr
         self.t0 = time.monotonic()
-        self._busy_s = 0.0
+        self.files = dict(progress_files or {})
+        self.sim: dict[str, tuple[float, float]] = {}  # running case -> (done_s, total_s)
+        self._finished: set[str] = set()
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._thread: Optional[threading.Thread] = None
         self._progress = None
         self._task = None
+        self._rows: dict[str, int] = {}
         if not enabled:
             return
-        from rich.console import Console
-
-        console = Console(file=self.stream, stderr=self.stream is sys.stderr)
+        console = _console(self.stream)
         if cached:
             console.print(f"{cached} case(s) up to date in the cache")
         if console.is_terminal and total:
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+            from rich.progress import BarColumn, Progress, TextColumn
 
             self._progress = Progress(
-                TextColumn("cases"), BarColumn(), MofNCompleteColumn(),
-                TextColumn("running {task.fields[running]}  failed {task.fields[failed]}"),
-                TimeElapsedColumn(), TextColumn("left {task.fields[left]}"),
-                console=console, transient=False,
+                TextColumn("{task.description}"), BarColumn(), TextColumn("{task.fields[count]}"),
+                TextColumn("{task.fields[info]}"), console=console, transient=False,
             )
             self._progress.start()
-            self._task = self._progress.add_task("cases", total=total, running=self.running,
-                                                 failed=0, left="?")
+            self._task = self._progress.add_task("cases", total=total, count=f"0/{total}",
+                                                 info=self._summary())
+        if self.files and total:
+            self._thread = threading.Thread(target=self._poll, name="awdcli-progress", daemon=True)
+            self._thread.start()
 
     @property
     def running(self) -> int:
         return min(self.slots, self.total - self.done)
 
     def time_left_s(self) -> Optional[float]:
-        """Estimated seconds to finish: elapsed per finished case times the cases left."""
-        if not self.done:
+        """Estimated seconds to finish: elapsed time per case (finished cases plus the
+        simulated fraction of the running ones) times the cases left."""
+        with self._lock:
+            partial = sum(d / t for d, t in self.sim.values() if t > 0)
+        work = self.done + min(partial, float(self.total - self.done))
+        if work <= 0:
             return None
-        rate = (time.monotonic() - self.t0) / self.done
-        return rate * (self.total - self.done)
+        rate = (time.monotonic() - self.t0) / work
+        return max(rate * (self.total - work), 0.0)
 
-    @staticmethod
-    def _fmt(seconds: Optional[float]) -> str:
-        if seconds is None:
-            return "?"
-        seconds = int(round(seconds))
-        return f"{seconds // 60}:{seconds % 60:02d}"
+    def _summary(self) -> str:
+        return (f"running {self.running}  failed {self.failed}  {_fmt(time.monotonic() - self.t0)}"
+                f"  left {_fmt(self.time_left_s())}")
+
+    def _read(self) -> None:
+        for case_id, path in self.files.items():
+            if case_id in self._finished:
+                continue
+            try:
+                with open(path, encoding="utf-8") as fh:
+                    done_s, total_s = (float(v) for v in fh.read().split()[:2])
+            except (OSError, ValueError):
+                continue
+            with self._lock:
+                if case_id not in self._finished:
+                    self.sim[case_id] = (done_s, total_s)
+
+    def _poll(self) -> None:
+        last_log = time.monotonic()
+        while not self._stop.wait(POLL_S):
+            self._read()
+            if self._progress is not None:
+                self._refresh_rows()
+            elif time.monotonic() - last_log >= LOG_EVERY_S:
+                last_log = time.monotonic()
+                line = self.running_line()
+                if line:
+                    print(line, file=self.stream, flush=True)
+
+    def running_line(self) -> str:
+        """``running: clay 4.0/8.0 s, loam 3.5/8.0 s (simulated)``, or empty."""
+        with self._lock:
+            parts = [f"{cid} {d:.1f}/{t:.1f} s" for cid, (d, t) in self.sim.items()]
+        return f"running: {', '.join(parts)} (simulated)" if parts else ""
+
+    def _refresh_rows(self) -> None:
+        with self._lock:
+            items = list(self.sim.items())
+        for case_id, (d, t) in items:
+            row = self._rows.get(case_id)
+            if row is None:
+                row = self._progress.add_task(f"  {case_id}", total=max(t, 1e-9), count="", info="")
+                self._rows[case_id] = row
+            self._progress.update(row, completed=min(d, t), total=max(t, 1e-9),
+                                  count=f"{d:.1f}/{t:.1f} s", info="simulated")
+        self._progress.update(self._task, info=self._summary())
 
     def case_done(self, case_id: str, status: str, wall_time_s: float) -> None:
         """Record one finished case."""
         self.done += 1
         if status != "ok":
             self.failed += 1
+        with self._lock:
+            self._finished.add(case_id)
+            self.sim.pop(case_id, None)
+        path = self.files.get(case_id)
+        if path:
+            try:
+                os.remove(path)
+            except OSError:
+                pass
         if not self.enabled:
             return
-        left = self._fmt(self.time_left_s())
+        left = _fmt(self.time_left_s())
         if self._progress is not None:
-            self._progress.update(self._task, completed=self.done, running=self.running,
-                                  failed=self.failed, left=left)
+            row = self._rows.pop(case_id, None)
+            if row is not None:
+                self._progress.remove_task(row)
+            self._progress.update(self._task, completed=self.done, count=f"{self.done}/{self.total}",
+                                  info=self._summary())
             if status != "ok":
-                self._progress.console.print(f"[red]{case_id}: {status}[/red]", highlight=False)
+                from rich.markup import escape
+
+                self._progress.console.print(f"[red]{escape(case_id)}: {escape(status)}[/red]")
         else:
             print(f"[{self.done}/{self.total}] {case_id}: {status} ({wall_time_s:.1f} s; "
                   f"running {self.running}, failed {self.failed}, left {left})",
                   file=self.stream, flush=True)
 
     def close(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=2.0)
+            self._thread = None
         if self._progress is not None:
             self._progress.stop()
             self._progress = None

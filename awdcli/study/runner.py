@@ -9,6 +9,8 @@ failed :class:`CaseOutcome` with the reason, so the study completes.
 from __future__ import annotations
 
 import importlib
+import inspect
+import os
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -59,6 +61,14 @@ def load_runner(runner: Runner) -> Callable[[Any], Any]:
     return obj
 
 
+def runner_check(runner: Runner) -> Optional[Callable[[Any], None]]:
+    """The pre-check of a runner: its ``check`` attribute, a callable that raises
+    :class:`InputError` for a resolved case the runner cannot run, without running it (None
+    when the runner has none)."""
+    check = getattr(load_runner(runner), "check", None)
+    return check if callable(check) else None
+
+
 @dataclass
 class CaseTask:
     """Everything a worker needs for one case (picklable)."""
@@ -69,6 +79,7 @@ class CaseTask:
     runner: Runner
     request: MetricRequest
     context: MetricContext
+    progress_file: Optional[str] = None  # where the worker reports simulated seconds
 
 
 @dataclass
@@ -114,12 +125,78 @@ def _reason(exc: BaseException) -> str:
     return f"internal error: {type(exc).__name__}: {text}"
 
 
+#: Runners whose kernels this process has loaded (:func:`warm_up`).
+_WARM: set[str] = set()
+
+
+def warm_up(runner: Runner, case: Any) -> None:
+    """Let ``runner`` load (or, on a first run, compile) its compiled kernels for ``case``.
+
+    Calls the runner's ``warm_up`` attribute when it has one, once per process. A failure is
+    left to the case itself to report.
+    """
+    name = runner_name(runner)
+    if name in _WARM:
+        return
+    _WARM.add(name)
+    warm = getattr(load_runner(runner), "warm_up", None)
+    if not callable(warm):
+        return
+    try:
+        warm(case)
+    except Exception:  # noqa: BLE001 - the case run reports its own failure
+        pass
+
+
+class ProgressFile:
+    """``progress(done_s, total_s)`` callback writing the simulated seconds of a running case
+    to a small file (at most every ``interval_s``), which the study's display reads."""
+
+    def __init__(self, path: str, interval_s: float = 0.5):
+        self.path = path
+        self.interval_s = interval_s
+        self._last = 0.0
+        self._ok = True
+
+    def __call__(self, done_s: float, total_s: float) -> None:
+        now = time.monotonic()
+        if not self._ok or now - self._last < self.interval_s:
+            return
+        self._last = now
+        tmp = f"{self.path}.tmp"
+        try:
+            with open(tmp, "w", encoding="utf-8") as fh:
+                fh.write(f"{float(done_s):.6g} {float(total_s):.6g}\n")
+            os.replace(tmp, self.path)
+        except OSError:  # e.g. a Dask worker on another machine: no display, the case goes on
+            self._ok = False
+
+
+def _takes_progress(func: Callable[..., Any]) -> bool:
+    try:
+        return "progress" in inspect.signature(func).parameters
+    except (TypeError, ValueError):
+        return False
+
+
 def execute_case(task: CaseTask) -> CaseOutcome:
-    """Run one case and evaluate its metrics; failures become a failed outcome."""
+    """Run one case and evaluate its metrics; failures become a failed outcome.
+
+    The runner's kernels are loaded first (:func:`warm_up`), and kernels compiled while the
+    case runs are timed apart, so that ``wall_time_s`` is the time of the case itself.
+    """
+    from awdcli.sim.compile_watch import CompileWatch
+
+    warm_up(task.runner, task.case)
     t0 = time.perf_counter()
+    compiling = CompileWatch()
     try:
         func = load_runner(task.runner)
-        result = func(task.case)
+        kwargs = {}
+        if task.progress_file and _takes_progress(func):
+            kwargs["progress"] = ProgressFile(task.progress_file)
+        with compiling:
+            result = func(task.case, **kwargs)
         channels = result if isinstance(result, pd.DataFrame) else result.channels
         meta = {} if isinstance(result, pd.DataFrame) else dict(getattr(result, "meta", {}) or {})
         if not isinstance(channels, pd.DataFrame) or "time_s" not in channels.columns:
@@ -134,6 +211,11 @@ def execute_case(task: CaseTask) -> CaseOutcome:
         elif not isinstance(exc, InputError):
             detail = {"traceback": traceback.format_exc(limit=8)}
         return CaseOutcome(task.case_id, task.case_hash, f"failed: {_reason(exc)}",
-                           meta=jsonable(detail), wall_time_s=time.perf_counter() - t0)
+                           meta=jsonable(detail), wall_time_s=_wall(t0, compiling))
     return CaseOutcome(task.case_id, task.case_hash, "ok", metrics=metrics, notes=notes,
-                       meta=jsonable(meta), wall_time_s=time.perf_counter() - t0, channels=channels)
+                       meta=jsonable(meta), wall_time_s=_wall(t0, compiling), channels=channels)
+
+
+def _wall(t0: float, compiling) -> float:
+    """Seconds since ``t0`` without the kernel compilation in between."""
+    return max(time.perf_counter() - t0 - compiling.seconds, 0.0)

@@ -16,7 +16,8 @@ from awdcli.errors import InputError
 from awdcli.metrics import MetricContext, parse_request
 from awdcli.metrics.registry import MetricRequest
 from awdcli.study.hashing import content_hash
-from awdcli.study.matrix import MatrixError, apply_point, case_ids, expand, value_label
+from awdcli.study.matrix import (MAX_CASES, MatrixError, apply_point, case_ids, check_size, expand,
+                                 safe_label, value_label)
 from awdcli.study.runner import Runner, runner_name
 
 #: Headline metric of each manoeuvre, rated by default when the layouts are compared.
@@ -124,21 +125,27 @@ def prepare(
     resolve: Callable[[dict, dict, str], Any],
     context_of: Callable[[Any], MetricContext],
     runner: Runner,
+    max_cases: int = MAX_CASES,
+    check: Optional[Callable[[Any], None]] = None,
 ) -> PreparedStudy:
     """Expand, resolve, hash and label every case of ``spec``.
 
     ``resolve(case_mapping, varied_values, case_id)`` returns the validated case (it may use
     either the merged mapping or the base plus the varied values); ``context_of(case)`` its
-    :class:`~awdcli.metrics.MetricContext`.
+    :class:`~awdcli.metrics.MetricContext`; ``check(case)`` (optional, the runner's pre-check,
+    :func:`awdcli.study.runner.runner_check`) raises :class:`InputError` for a resolved case the
+    runner cannot run. A matrix of more than ``max_cases`` combinations is refused before it is
+    expanded.
 
     Raises
     ------
     InputError
-        For a malformed matrix, an unknown metric, a bad rating or figure entry, or any case
-        that does not resolve (the error names the case).
+        For a malformed or too large matrix, an unknown metric, a bad rating or figure entry,
+        or any case that does not resolve or does not pass ``check`` (the error names the case).
     """
     file = spec.file or "<study>"
     try:
+        check_size(spec.matrix, spec.zip, max_cases)
         points = expand(spec.matrix, spec.zip, spec.exclude)
         specs = [apply_point(spec.base, p, spec.case_fields) for p in points]
     except MatrixError as exc:
@@ -151,6 +158,8 @@ def prepare(
     for cid, point, cspec in zip(ids, points, specs):
         try:
             resolved = resolve(cspec, point.as_dict(), cid)
+            if check is not None:
+                check(resolved)
         except InputError as exc:
             where = f"case {cid}" + (f": {exc.field}" if exc.field else "")
             raise InputError(exc.problem, exc.file or file, where) from None
@@ -193,9 +202,7 @@ def _with_rated_metrics(request: MetricRequest, spec: StudySpec, file: str) -> M
 
 
 def _safe_name(name: str) -> str:
-    import re
-
-    return re.sub(r"[^A-Za-z0-9.@+-]+", "-", name).strip("-") or "base"
+    return safe_label(name) or "base"
 
 
 def _columns(cases: Sequence[PreparedCase]) -> set[str]:
@@ -355,3 +362,9 @@ def normalise_figures(spec: StudySpec, cases: Sequence[PreparedCase]) -> list[di
             e["channels"] = [str(c) for c in chans]
         out.append(e)
     return out
+
+
+def study_folder_name(name: str) -> str:
+    """The study's ``name`` as a folder name (the default run directory ``runs/<name>``):
+    characters other than letters, digits and ``.@+-`` become ``-``, as in case ids."""
+    return safe_label(name) or "study"

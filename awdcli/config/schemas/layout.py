@@ -101,13 +101,20 @@ class LayoutConfig(Model):
 def parse_layout_code(code: str) -> dict[str, Any]:
     """Parse a layout code into the structured form (a dict).
 
+    A code is written exactly in its canonical form (``O-L-O``, ``O-O-O@30:70``, ``FWD``): the
+    code is what summaries, case ids and rating references match, so another spelling of a
+    valid code (``o-l-o``, ``O-O-O@30.0:70.0``) is rejected with the canonical one named, and
+    the shares of a static split add up to 100.
+
     Raises
     ------
     ValueError
-        For a code that is not of the documented grammar.
+        For a code that is not of the documented grammar or not in its canonical form.
     """
-    text = str(code).strip().upper()
+    written = str(code)
+    text = written.strip().upper()
     if text in ("FWD", "RWD"):
+        _check_canonical(written, text)
         return {"code": text, "drive": text.lower(), "front": {"type": "open"},
                 "centre": {"type": "open"}, "rear": {"type": "open"}}
     m = _CODE.match(text)
@@ -117,7 +124,8 @@ def parse_layout_code(code: str) -> dict[str, Any]:
             "(e.g. O-L-O, O-VC-O), an @FRONT:REAR split (O-O-O@30:70), FWD or RWD"
         )
     f, c, r, sf, sr = m.groups()
-    out: dict[str, Any] = {"code": text, "drive": "awd", "front": {"type": TOKENS[f]},
+    canonical = f"{f}-{c}-{r}"
+    out: dict[str, Any] = {"code": canonical, "drive": "awd", "front": {"type": TOKENS[f]},
                            "centre": {"type": TOKENS[c]}, "rear": {"type": TOKENS[r]}}
     if sf is not None:
         a, b = float(sf), float(sr)
@@ -125,8 +133,19 @@ def parse_layout_code(code: str) -> dict[str, Any]:
             raise ValueError(f"layout code {code!r}: a static split needs an open centre (O)")
         if a <= 0 or b <= 0:
             raise ValueError(f"layout code {code!r}: split shares must be > 0")
+        if abs(a + b - 100.0) > 1e-9:
+            raise ValueError(f"layout code {code!r}: the split shares FRONT:REAR must add up to "
+                             f"100, got {a:g} + {b:g} = {a + b:g}")
+        canonical += f"@{a:g}:{b:g}"
+        out["code"] = canonical
         out["centre"] = {"type": "planetary", "split_front": a / (a + b)}
+    _check_canonical(written, canonical)
     return out
+
+
+def _check_canonical(written: str, canonical: str) -> None:
+    if written != canonical:
+        raise ValueError(f"layout code {written!r} must be written as {canonical!r}")
 
 
 def layout_code(layout: LayoutConfig) -> str:

@@ -13,7 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal, Optional, Union
 
-from pydantic import Field, PrivateAttr, model_validator
+from pydantic import Field, PrivateAttr, StrictStr, model_validator
 
 from awdcli.config.schemas.base import Model
 from awdcli.config.schemas.case import CaseConfig
@@ -23,8 +23,18 @@ class RatingConfig(Model):
     """Rate a metric as a percentage of a reference case within each group."""
 
     metric: str
-    reference: Union[str, dict[str, Any]] = Field(description="reference case: a case id or a partial assignment {key: value}")
+    reference: Union[StrictStr, dict[str, Any]] = Field(
+        description="reference case: a case id or a partial assignment {column: value} (a text or number)")
     group_by: list[str] = Field(default_factory=list, description="matrix keys defining the groups")
+
+    @model_validator(mode="after")
+    def _reference_values(self) -> "RatingConfig":
+        if isinstance(self.reference, dict):
+            for column, value in self.reference.items():
+                if not isinstance(value, (str, int, float)):
+                    raise ValueError(f"reference.{column}: must be one value (a text or a number) "
+                                     f"of the column, not a {type(value).__name__}")
+        return self
 
 
 #: Chart types a study can ask for (rendered by :mod:`awdcli.study.figures`).
@@ -52,6 +62,27 @@ class OutputConfig(Model):
     """Format of the time-series and summary tables."""
 
     format: Literal["parquet", "csv"] = "parquet"
+
+
+def _canonical(value: Any) -> str:
+    import json
+
+    return json.dumps(value, sort_keys=True, default=str)
+
+
+def _check_exclude_value(value: Any, values: list[Any], where: str) -> None:
+    """An exclusion names values of its matrix key: one of them, or a list of them."""
+    members = value if isinstance(value, list) else [value]
+    if not members:
+        raise ValueError(f"{where}: an empty list excludes nothing")
+    known = {_canonical(v) for v in values}
+    for m in members:
+        if isinstance(m, list):
+            raise ValueError(f"{where}: must be a matrix value or a list of matrix values, "
+                             "not a nested list")
+        if _canonical(m) not in known:
+            shown = repr(m) if isinstance(m, (str, int, float, bool)) else type(m).__name__
+            raise ValueError(f"{where}: {shown[:60]} is not one of the values of matrix.{where.split('.', 1)[1]}")
 
 
 class StudyConfig(Model):
@@ -94,9 +125,10 @@ class StudyConfig(Model):
             if len(lengths) > 1:
                 raise ValueError(f"zip: keys {group} have lists of different lengths")
         for i, entry in enumerate(self.exclude):
-            for key in entry:
+            for key, value in entry.items():
                 if key not in self.matrix:
                     raise ValueError(f"exclude[{i}]: {key!r} is not a matrix key")
+                _check_exclude_value(value, self.matrix[key], f"exclude[{i}].{key}")
         return self
 
     @property

@@ -6,6 +6,9 @@
   (``--drive-torque-limit``) and the examples stay whole and can be copied.
 * Numbers on the command line are finite: ``inf`` and ``nan`` are usage errors (exit 2) for
   every float option and argument, whichever command declares it.
+* A command that compiles numerical kernels (the first use in an installation) says so on
+  stderr while it compiles (:func:`awdcli.study.progress.compile_notice`), unless it was
+  asked to be quiet (a ``quiet`` parameter, ``--quiet``).
 
 :func:`apply_command_class` gives every command and sub-group registered on an app these
 classes, whoever registered them.
@@ -79,6 +82,12 @@ class AwdCommand(TyperCommand):
         rest = super().parse_args(ctx, args)
         check_finite(self, ctx)
         return rest
+
+    def invoke(self, ctx):
+        from awdcli.study.progress import compile_notice
+
+        with compile_notice(enabled=not ctx.params.get("quiet", False)):
+            return super().invoke(ctx)
 
 
 class AwdGroup(TyperGroup):

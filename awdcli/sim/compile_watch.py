@@ -23,6 +23,8 @@ class CompileWatch:
     on_compile : callable(name, count), optional
         Called when a kernel starts compiling, with its qualified name and the number of
         kernels compiled so far (this one included).
+    on_idle : callable(), optional
+        Called when an outermost compilation has ended (nothing is compiling any more).
 
     Attributes
     ----------
@@ -32,8 +34,10 @@ class CompileWatch:
         Wall time spent compiling [s] (outermost compilations only, so never counted twice).
     """
 
-    def __init__(self, on_compile: Optional[Callable[[str, int], None]] = None):
+    def __init__(self, on_compile: Optional[Callable[[str, int], None]] = None,
+                 on_idle: Optional[Callable[[], None]] = None):
         self.on_compile = on_compile
+        self.on_idle = on_idle
         self.count = 0
         self.seconds = 0.0
         self._depth = 0
@@ -57,6 +61,8 @@ class CompileWatch:
         self._depth -= 1
         if self._depth == 0:
             self.seconds += time.perf_counter() - self._t0
+            if self.on_idle is not None:
+                self.on_idle()
 
     def __enter__(self) -> "CompileWatch":
         from numba.core import event

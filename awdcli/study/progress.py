@@ -39,15 +39,22 @@ def _fmt(seconds: Optional[float]) -> str:
     return f"{seconds // 60}:{seconds % 60:02d}"
 
 
+#: Notices open (an inner one leaves the showing to the outer one) and live displays of a
+#: study running (a notice does not start a second live display over one).
+_OPEN = {"notices": 0, "live": 0}
+
+
 @contextmanager
 def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
     """Show the compilation of numerical kernels that happens inside the block, if any.
 
     Nothing is shown when every kernel comes from the cache. Otherwise, from the first kernel
-    on: on a terminal a live line (kernels compiled, the one compiling, elapsed time); in a
-    log a line when it starts and one when it ends.
+    on: on a terminal a live line while kernels compile (kernels compiled, the one compiling,
+    elapsed time); in a log a line when compiling starts. When the block ends, one line says
+    how many kernels were compiled in how long. Blocks may nest (the outermost one shows); while
+    a study's live display is open, kernels compiled are only counted.
     """
-    if not enabled:
+    if not enabled or _OPEN["notices"]:
         yield
         return
     from awdcli.sim.compile_watch import CompileWatch
@@ -56,10 +63,16 @@ def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
     state: dict = {}
 
     def on_compile(name: str, count: int) -> None:
-        if not state:
-            state["t0"] = time.monotonic()
-            console = _console(stream)
-            if console.is_terminal:
+        if _OPEN["live"]:
+            return
+        console = state.get("console")
+        if console is None:
+            console = state["console"] = _console(stream)
+            if not console.is_terminal:
+                print(f"{COMPILING}: about a minute of CPU time, cached for later runs ...",
+                      file=stream, flush=True)
+        if console.is_terminal:
+            if "bar" not in state:
                 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
                 bar = Progress(SpinnerColumn(), TextColumn(COMPILING), TimeElapsedColumn(),
@@ -67,20 +80,22 @@ def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
                                console=console, transient=True)
                 bar.start()
                 state["bar"], state["task"] = bar, bar.add_task(COMPILING, total=None, name="")
-            else:
-                print(f"{COMPILING}: about a minute of CPU time, cached for later runs ...",
-                      file=stream, flush=True)
-        if "bar" in state:
             state["bar"].update(state["task"], completed=count, name=name.rsplit(".", 1)[-1])
 
-    watch = CompileWatch(on_compile)
+    def on_idle() -> None:
+        bar = state.pop("bar", None)
+        if bar is not None:
+            bar.stop()
+
+    watch = CompileWatch(on_compile, on_idle)
+    _OPEN["notices"] += 1
     try:
         with watch:
             yield
     finally:
-        if "bar" in state:
-            state["bar"].stop()
-        if state:
+        _OPEN["notices"] -= 1
+        on_idle()
+        if watch.count:
             print(f"compiled {watch.count} numerical kernels in {watch.seconds:.0f} s "
                   "(cached for later runs)", file=stream, flush=True)
 
@@ -135,6 +150,7 @@ class StudyProgress:
                 TextColumn("{task.fields[info]}"), console=console, transient=False,
             )
             self._progress.start()
+            _OPEN["live"] += 1
             self._task = self._progress.add_task("cases", total=total, count=f"0/{total}",
                                                  info=self._summary())
         if self.files and total:
@@ -243,3 +259,4 @@ class StudyProgress:
         if self._progress is not None:
             self._progress.stop()
             self._progress = None
+            _OPEN["live"] -= 1

@@ -1,0 +1,175 @@
+"""The first run: kernel compilation shown once and kept out of the case timings; per-case
+progress in simulated seconds."""
+
+import io
+import sys
+import time
+
+import numba
+import numpy as np
+import pandas as pd
+
+from awdcli.sim.compile_watch import CompileWatch
+from awdcli.study import runner as runner_mod
+from awdcli.study.progress import COMPILING, StudyProgress, compile_notice
+from awdcli.study.runner import CaseTask, ProgressFile, execute_case
+
+
+def fresh_kernel():
+    """A kernel never compiled before (a new function object each call)."""
+
+    @numba.njit(cache=False)
+    def kernel(x):
+        s = 0.0
+        for i in range(x.size):
+            s += np.sin(x[i]) * np.cos(x[i]) + np.sqrt(abs(x[i]))
+        return s
+
+    return kernel
+
+
+def test_compile_watch_counts_compilation_and_its_time():
+    k = fresh_kernel()
+    names = []
+    with CompileWatch(lambda name, n: names.append((name, n))) as w:
+        t0 = time.perf_counter()
+        k(np.ones(3))
+        total = time.perf_counter() - t0
+    assert w.count >= 1 and names[0][0].endswith("fresh_kernel.<locals>.kernel")
+    assert 0 < w.seconds <= total
+    with CompileWatch() as again:
+        k(np.ones(3))  # compiled already: nothing to count
+    assert again.count == 0 and again.seconds == 0
+
+
+COMPILE_TIME = {}
+
+
+def compiling_runner(case, progress=None):
+    """A case runner whose run is mostly the compilation of a kernel."""
+    k = fresh_kernel()
+    t0 = time.perf_counter()
+    k(np.ones(3))
+    COMPILE_TIME["s"] = time.perf_counter() - t0
+    if progress is not None:
+        progress(2.0, 4.0)
+    return pd.DataFrame({"time_s": [0.0, 1.0], "speed_kmh": [0.0, 1.0]})
+
+
+def _task(progress_file=None):
+    from awdcli.metrics import MetricContext
+    from awdcli.metrics.registry import MetricRequest
+
+    return CaseTask("c", "h", {}, compiling_runner, MetricRequest((), ()),
+                    MetricContext(wheelbase_m=2.8, mass_kg=2000.0, drag_factor_N_per_mps2=1.0),
+                    progress_file=progress_file)
+
+
+def test_case_wall_time_leaves_out_the_compilation():
+    oc = execute_case(_task())
+    assert oc.ok, oc.status
+    assert oc.wall_time_s < 0.5 * COMPILE_TIME["s"], (oc.wall_time_s, COMPILE_TIME["s"])
+
+
+def test_running_case_reports_simulated_seconds(tmp_path):
+    f = tmp_path / "0.txt"
+    oc = execute_case(_task(str(f)))
+    assert oc.ok
+    assert f.read_text().split() == ["2", "4"]
+
+
+def test_progress_file_throttled_and_tolerant(tmp_path):
+    f = tmp_path / "p.txt"
+    cb = ProgressFile(str(f), interval_s=60.0)
+    cb(1.0, 8.0)
+    cb(5.0, 8.0)  # within the interval: not written
+    assert f.read_text().split() == ["1", "8"]
+    ProgressFile(str(tmp_path / "missing" / "p.txt"))(1.0, 2.0)  # no folder: no error
+
+
+def test_notice_shown_only_when_something_compiles():
+    buf = io.StringIO()
+    with compile_notice(stream=buf):
+        fresh_kernel()(np.ones(2))
+    text = buf.getvalue()
+    assert text.startswith(COMPILING) and "compiled " in text and "numerical kernels in" in text
+    buf = io.StringIO()
+    with compile_notice(stream=buf):
+        np.ones(2).sum()
+    assert buf.getvalue() == ""
+
+
+def test_study_progress_shows_running_cases_in_simulated_seconds(tmp_path):
+    f = tmp_path / "0.txt"
+    f.write_text("4 8\n")
+    buf = io.StringIO()
+    pr = StudyProgress(2, slots=2, stream=buf, progress_files={"clay": str(f), "loam": str(tmp_path / "1.txt")})
+    try:
+        pr._read()
+        assert pr.running_line() == "running: clay 4.0/8.0 s (simulated)"
+        assert pr.time_left_s() is not None  # estimated before the first case ends
+        pr.case_done("clay", "ok", 1.0)
+        assert not f.exists() and pr.running_line() == ""
+    finally:
+        pr.close()
+
+
+def warm_runner(case, progress=None):
+    WARM["cases"].append(len(WARM["warm"]))
+    return pd.DataFrame({"time_s": [0.0, 1.0], "speed_kmh": [0.0, 1.0]})
+
+
+WARM = {"warm": [], "cases": []}
+
+
+def _warm(case):
+    WARM["warm"].append(case)
+    fresh_kernel()(np.ones(2))
+
+
+warm_runner.warm_up = _warm
+
+
+def test_study_compiles_once_visibly_before_its_cases(tmp_path, capsys, monkeypatch):
+    from awdcli.study.engine import run_study
+    from awdcli.study.executors import SerialExecutor
+    from awdcli.study.spec import StudySpec, prepare
+    from awdcli.metrics import MetricContext
+
+    monkeypatch.setattr(runner_mod, "_WARM", set())
+    WARM["warm"].clear()
+    WARM["cases"].clear()
+    spec = StudySpec(name="w", base={"soil": "clay"}, matrix={"soil": ["clay", "loam", "sand"]},
+                     metrics=["max_speed_kmh"], figures=[])
+    ctx = MetricContext(wheelbase_m=2.8, mass_kg=2000.0, drag_factor_N_per_mps2=1.0)
+    study = prepare(spec, lambda cspec, values, cid: dict(cspec), lambda case: ctx, warm_runner)
+    res = run_study(study, tmp_path / "out", SerialExecutor(), progress=True, figures=False)
+    assert res.exit_code == 0
+    assert len(WARM["warm"]) == 1 and WARM["cases"] == [1, 1, 1]  # warmed once, before every case
+    err = capsys.readouterr().err
+    assert err.index(COMPILING) < err.index("[1/3]")
+
+
+def test_every_command_says_when_it_compiles(monkeypatch):
+    """A command of any kind (here `list`) that compiles kernels on first use says so."""
+    from typer.testing import CliRunner
+
+    import awdcli.cli.catalogue as catalogue
+    from awdcli.cli.app import app
+
+    def entries(kind):
+        fresh_kernel()(np.ones(2))
+        return [{"name": "x"}]
+
+    monkeypatch.setattr(catalogue, "_entries", entries)
+    r = CliRunner().invoke(app, ["list", "soils"])
+    assert r.exit_code == 0 and r.stdout == "x\n"
+    assert r.stderr.count(COMPILING) == 1 and "compiled " in r.stderr
+
+
+def test_nested_notices_show_once():
+    outer, inner = io.StringIO(), io.StringIO()
+    with compile_notice(stream=outer):
+        with compile_notice(stream=inner):
+            fresh_kernel()(np.ones(2))
+    assert inner.getvalue() == "" and outer.getvalue().count(COMPILING) == 1

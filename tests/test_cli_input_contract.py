@@ -316,3 +316,15 @@ def test_library_warnings_stay_off_stderr(tmp_path):
     proc = run(["--debug"], "1")
     assert proc.returncode == 0, proc.stderr
     assert "FutureWarning: a library will change" in proc.stderr
+
+
+@pytest.mark.parametrize("args", [
+    ["rig", "--out"],
+    ["tyre", "sweep", "--soil", "clay", "--out"],
+    ["compare", "runs/none", "--metric", "m", "--reference", "a=b", "--out"],
+])
+def test_other_commands_out_an_existing_file(tmp_path, args):
+    f = tmp_path / "taken.txt"
+    f.write_text("x")
+    r = invoke(*args, f)
+    assert r.exit_code == 2 and f"--out: {f} exists and is not a folder" in one_error_line(r)

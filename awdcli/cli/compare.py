@@ -8,7 +8,7 @@ from typing import List, Optional
 
 import typer
 
-from awdcli.cli.contract import handle_errors, print_json
+from awdcli.cli.contract import handle_errors, output_folder, print_json
 from awdcli.errors import InputError
 
 HELP = (
@@ -38,6 +38,8 @@ def register(app: typer.Typer) -> None:
 
         if fmt not in ("text", "json"):
             raise InputError(f"must be text or json, got {fmt!r}", "<command line>", "--format")
+        if out is not None:
+            output_folder(out)
         groups = list(group_by or [])
         table = compare_runs(run_dirs, metric, reference, groups)
         files = []

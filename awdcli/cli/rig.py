@@ -9,7 +9,7 @@ from typing import Optional
 
 import typer
 
-from awdcli.cli.contract import handle_errors, print_json
+from awdcli.cli.contract import handle_errors, output_folder, print_json
 from awdcli.errors import InputError
 
 RIG_HELP = """Run a visco-lock device on the test rig: output side locked, input driven by a
@@ -182,6 +182,7 @@ def register(app: typer.Typer) -> None:
             raise InputError(f"must be > 0 N m, got {drive_limit}", file="<command line>", field="drive-torque-limit")
         if not (0.0 < dt <= 0.01):
             raise InputError(f"must be in (0, 0.01] s, got {dt}", file="<command line>", field="dt")
+        output_folder(out)
         params, dev_name, flu_name = _unit(device, fluid, model.value, ambient, shift)
         t_prof, w_prof = load_profile(profile)
         temp_K = temperature + 273.15

@@ -8,7 +8,7 @@ from typing import Optional
 
 import typer
 
-from awdcli.cli.contract import handle_errors, print_json
+from awdcli.cli.contract import handle_errors, output_folder, print_json
 from awdcli.errors import InputError
 
 CLI = "<command line>"
@@ -142,6 +142,7 @@ def register(app: typer.Typer) -> None:
                 raise InputError(f"must be > 0, got {val:g}", file=CLI, field=name)
         if passes not in (1, 2):
             raise InputError(f"must be 1 or 2, got {passes}", file=CLI, field="pass")
+        output_folder(Path(out))
         slips = parse_slip_range(slip)
         angles = parse_angles(slip_angle)
         soil_cfg = load_soil(soil)

@@ -173,3 +173,10 @@ def test_nested_notices_show_once():
         with compile_notice(stream=inner):
             fresh_kernel()(np.ones(2))
     assert inner.getvalue() == "" and outer.getvalue().count(COMPILING) == 1
+
+
+def test_log_says_at_once_that_cases_start():
+    buf = io.StringIO()
+    pr = StudyProgress(3, slots=2, stream=buf)
+    pr.close()
+    assert buf.getvalue() == "3 case(s) to compute, 2 at a time\n"

@@ -1,8 +1,9 @@
 """Progress of a study on stderr: the kernel compilation of a first run, cases done, running
 (each in simulated seconds), failed, elapsed and time left.
 
-On a terminal a live rich display; otherwise lines (for logs): one per finished case and, while
-cases run, one every :data:`LOG_EVERY_S` with the simulated seconds of each running case.
+On a terminal a live rich display; otherwise lines (for logs): one when the cases start, one per
+finished case and, while cases run, one every :data:`LOG_EVERY_S` with the simulated seconds of
+each running case.
 
 Running cases report their simulated seconds through small files in a folder the study
 creates (:class:`awdcli.study.runner.ProgressFile`); a thread of the display reads them.
@@ -142,6 +143,9 @@ class StudyProgress:
         console = _console(self.stream)
         if cached:
             console.print(f"{cached} case(s) up to date in the cache")
+        if total and not console.is_terminal:
+            print(f"{total} case(s) to compute, {min(self.slots, total)} at a time", file=self.stream,
+                  flush=True)
         if console.is_terminal and total:
             from rich.progress import BarColumn, Progress, TextColumn
 

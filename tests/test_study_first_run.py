@@ -180,3 +180,37 @@ def test_log_says_at_once_that_cases_start():
     pr = StudyProgress(3, slots=2, stream=buf)
     pr.close()
     assert buf.getvalue() == "3 case(s) to compute, 2 at a time\n"
+
+
+def keyed_runner(case, progress=None):
+    return pd.DataFrame({"time_s": [0.0, 1.0], "speed_kmh": [0.0, 1.0]})
+
+
+keyed_runner.warm_up = lambda case: WARM["warm"].append(case["soil"])
+keyed_runner.warm_up_key = lambda case: "sandy" if case["soil"] == "sand" else "firm"
+
+
+def test_study_warms_up_once_per_kind_of_case(tmp_path, capsys, monkeypatch):
+    from awdcli.metrics import MetricContext
+    from awdcli.study.engine import run_study
+    from awdcli.study.executors import SerialExecutor
+    from awdcli.study.spec import StudySpec, prepare
+
+    monkeypatch.setattr(runner_mod, "_WARM", set())
+    WARM["warm"].clear()
+    spec = StudySpec(name="k", base={"soil": "clay"}, matrix={"soil": ["clay", "loam", "sand"]},
+                     metrics=["max_speed_kmh"], figures=[])
+    ctx = MetricContext(wheelbase_m=2.8, mass_kg=2000.0, drag_factor_N_per_mps2=1.0)
+    study = prepare(spec, lambda cspec, values, cid: dict(cspec, **values), lambda case: ctx, keyed_runner)
+    assert run_study(study, tmp_path / "out", SerialExecutor(), progress=False, figures=False).exit_code == 0
+    assert WARM["warm"] == ["clay", "sand"]
+
+
+def test_simulator_kernels_depend_on_solver_and_layout():
+    from awdcli.config import load_case
+    from awdcli.manoeuvres.simulate import run_case
+
+    a = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-O-O"})
+    b = load_case({"vehicle": "defender110", "soil": "sand", "layout": "O-O-O"})
+    c = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-SS-O"})
+    assert run_case.warm_up_key(a) == run_case.warm_up_key(b) != run_case.warm_up_key(c)

@@ -4,7 +4,8 @@
 (``awdcli.manoeuvres.simulate:run_case``); ``check_case(case)`` (also ``run_case.check``) is
 its pre-check: everything ``run_case`` checks before integrating, without integrating;
 ``warm_up(case)`` (also ``run_case.warm_up``) loads the compiled kernels a case uses, compiling
-them on the first run of an installation, by simulating a few steps of it.
+them on their first use in an installation, by simulating a few steps of it, and
+``warm_up_key(case)`` says which cases share their kernels.
 """
 
 from __future__ import annotations
@@ -71,7 +72,17 @@ def warm_up(case) -> None:
     run_stages(case, [first])
 
 
+def warm_up_key(case) -> tuple:
+    """What the compiled kernels of ``case`` depend on: the solver and the drivetrain layout
+    (the number of visco units changes the types of the parameters the kernels take).
+
+    Cases with equal keys run the same kernels, so a study warms up one case per key.
+    """
+    return (str(case.solver.method), str(case.layout.code))
+
+
 run_case.check = check_case  # type: ignore[attr-defined]
 run_case.warm_up = warm_up  # type: ignore[attr-defined]
+run_case.warm_up_key = warm_up_key  # type: ignore[attr-defined]
 
-__all__ = ["run_case", "check_case", "warm_up"]
+__all__ = ["run_case", "check_case", "warm_up", "warm_up_key"]

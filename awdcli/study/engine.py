@@ -19,7 +19,7 @@ from awdcli.metrics import compute_metrics
 from awdcli.outputs import write_table, write_text
 from awdcli.study.hashing import canonical
 from awdcli.study.progress import StudyProgress, compile_notice
-from awdcli.study.runner import CaseOutcome, CaseTask, runner_name, warm_up
+from awdcli.study.runner import CaseOutcome, CaseTask, runner_name, warm_up, warm_up_key
 from awdcli.study.spec import PreparedCase, PreparedStudy
 from awdcli.study.store import RunDir
 from awdcli.study.tables import ratings_table, summary_table
@@ -148,10 +148,14 @@ def run_study(
             todo.append(CaseTask(c.case_id, c.case_hash, c.resolved, study.runner, c.request, c.context))
     n_cached = len(outcomes)
     if todo:
-        # the kernels are compiled (first run) or loaded here, once and visibly, not by every
-        # worker in silence inside its first case
+        # the kernels are compiled (first use) or loaded here, once per kind of case and
+        # visibly, not by every worker in silence inside its cases
         with compile_notice(enabled=progress):
-            warm_up(study.runner, todo[0].case)
+            kinds: dict = {}
+            for t in todo:
+                kinds.setdefault(repr(warm_up_key(study.runner, t.case)), t.case)
+            for case in kinds.values():
+                warm_up(study.runner, case)
     files: dict[str, str] = {}
     progress_dir = tempfile.mkdtemp(prefix="awdcli-progress-") if progress and todo else None
     if progress_dir is not None:

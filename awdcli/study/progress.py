@@ -24,7 +24,7 @@ LOG_EVERY_S = 15.0
 #: Seconds between two readings of the running cases' progress files.
 POLL_S = 0.5
 
-COMPILING = "compiling numerical kernels (first run only)"
+COMPILING = "compiling numerical kernels (first use only)"
 
 
 def _console(stream):

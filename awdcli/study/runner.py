@@ -125,17 +125,29 @@ def _reason(exc: BaseException) -> str:
     return f"internal error: {type(exc).__name__}: {text}"
 
 
-#: Runners whose kernels this process has loaded (:func:`warm_up`).
-_WARM: set[str] = set()
+#: (runner, kernel key) pairs whose kernels this process has loaded (:func:`warm_up`).
+_WARM: set = set()
+
+
+def warm_up_key(runner: Runner, case: Any) -> Any:
+    """What the compiled kernels of ``case`` depend on, as the runner's ``warm_up_key``
+    attribute says (cases with equal keys use the same kernels); None when it says nothing."""
+    key = getattr(load_runner(runner), "warm_up_key", None)
+    if not callable(key):
+        return None
+    try:
+        return key(case)
+    except Exception:  # noqa: BLE001 - the case run reports its own problems
+        return None
 
 
 def warm_up(runner: Runner, case: Any) -> None:
-    """Let ``runner`` load (or, on a first run, compile) its compiled kernels for ``case``.
+    """Let ``runner`` load (or, on their first use, compile) the compiled kernels of ``case``.
 
-    Calls the runner's ``warm_up`` attribute when it has one, once per process. A failure is
-    left to the case itself to report.
+    Calls the runner's ``warm_up`` attribute when it has one, once per process and kernel key
+    (:func:`warm_up_key`). A failure is left to the case itself to report.
     """
-    name = runner_name(runner)
+    name = (runner_name(runner), warm_up_key(runner, case))
     if name in _WARM:
         return
     _WARM.add(name)

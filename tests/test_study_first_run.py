@@ -214,3 +214,41 @@ def test_simulator_kernels_depend_on_solver_and_layout():
     b = load_case({"vehicle": "defender110", "soil": "sand", "layout": "O-O-O"})
     c = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-SS-O"})
     assert run_case.warm_up_key(a) == run_case.warm_up_key(b) != run_case.warm_up_key(c)
+
+
+def marker_runner(case, progress=None):
+    return pd.DataFrame({"time_s": [0.0, 1.0], "speed_kmh": [0.0, 1.0]})
+
+
+def _marker_warm(case):
+    import os
+
+    fresh_kernel()(np.ones(2))  # every kind needs compiling
+    try:  # the process that warmed a kind first
+        with open(os.path.join(case["dir"], f"{case['soil']}.pid"), "x") as fh:
+            fh.write(str(os.getpid()))
+    except FileExistsError:
+        pass
+
+
+marker_runner.warm_up = _marker_warm
+marker_runner.warm_up_key = lambda case: case["soil"]
+
+
+def test_kinds_after_the_first_compile_in_parallel(tmp_path, monkeypatch):
+    import os
+
+    from awdcli.study.runner import warm_up_all
+
+    monkeypatch.setattr(runner_mod, "_WARM", set())
+    said = []
+    cases = [{"soil": s, "dir": str(tmp_path)} for s in ("clay", "loam", "clay")]
+    assert warm_up_all(marker_runner, cases, processes=2, say=said.append) == 2
+    pids = {p.stem: p.read_text() for p in tmp_path.glob("*.pid")}
+    assert pids["clay"] == str(os.getpid()) and pids["loam"] != str(os.getpid())
+    assert said and "1 more kind(s) of case in parallel" in said[0]
+    monkeypatch.setattr(runner_mod, "_WARM", set())
+    for p in tmp_path.glob("*.pid"):
+        p.unlink()
+    warm_up_all(marker_runner, cases, processes=1)
+    assert {p.read_text() for p in tmp_path.glob("*.pid")} == {str(os.getpid())}

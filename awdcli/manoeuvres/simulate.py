@@ -73,12 +73,13 @@ def warm_up(case) -> None:
 
 
 def warm_up_key(case) -> tuple:
-    """What the compiled kernels of ``case`` depend on: the solver and the drivetrain layout
-    (the number of visco units changes the types of the parameters the kernels take).
+    """What the compiled kernels of ``case`` depend on: the solver and the number of visco
+    units of the drivetrain (which changes the types of the parameter tuples the kernels take;
+    the layout codes O-O-O, O-L-O, FWD share their kernels, as do O-VC-O, O-SS-O and O-SC-O).
 
     Cases with equal keys run the same kernels, so a study warms up one case per key.
     """
-    return (str(case.solver.method), str(case.layout.code))
+    return (str(case.solver.method), len(case.layout.visco_positions()))
 
 
 run_case.check = check_case  # type: ignore[attr-defined]

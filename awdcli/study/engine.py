@@ -19,7 +19,7 @@ from awdcli.metrics import compute_metrics
 from awdcli.outputs import write_table, write_text
 from awdcli.study.hashing import canonical
 from awdcli.study.progress import StudyProgress, compile_notice
-from awdcli.study.runner import CaseOutcome, CaseTask, runner_name, warm_up, warm_up_key
+from awdcli.study.runner import CaseOutcome, CaseTask, runner_name, warm_up_all
 from awdcli.study.spec import PreparedCase, PreparedStudy
 from awdcli.study.store import RunDir
 from awdcli.study.tables import ratings_table, summary_table
@@ -150,12 +150,10 @@ def run_study(
     if todo:
         # the kernels are compiled (first use) or loaded here, once per kind of case and
         # visibly, not by every worker in silence inside its cases
+        parallel = getattr(executor, "slots", 1) if getattr(executor, "name", "") == "local" else 1
         with compile_notice(enabled=progress):
-            kinds: dict = {}
-            for t in todo:
-                kinds.setdefault(repr(warm_up_key(study.runner, t.case)), t.case)
-            for case in kinds.values():
-                warm_up(study.runner, case)
+            warm_up_all(study.runner, [t.case for t in todo], parallel,
+                        say=(lambda msg: print(msg, file=sys.stderr, flush=True)) if progress else None)
     files: dict[str, str] = {}
     progress_dir = tempfile.mkdtemp(prefix="awdcli-progress-") if progress and todo else None
     if progress_dir is not None:

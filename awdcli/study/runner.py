@@ -160,6 +160,52 @@ def warm_up(runner: Runner, case: Any) -> None:
         pass
 
 
+def _warm_up_child(runner: Runner, case: Any) -> None:  # pragma: no cover - another process
+    warm_up(runner, case)
+
+
+def warm_up_all(runner: Runner, cases: list, processes: int = 1,
+                say: Optional[Callable[[str], None]] = None) -> int:
+    """Warm up one case of each kind of ``cases`` (:func:`warm_up_key`) in this process.
+
+    When the first kind turns out to need compiling and ``processes`` > 1, the next kinds are
+    compiled at the same time in helper processes (up to ``processes - 1``), which leave their
+    kernels in the cache for this process to load; ``say`` is told so. Returns the number of
+    kinds.
+    """
+    from awdcli.sim.compile_watch import CompileWatch
+
+    kinds: dict[str, Any] = {}
+    for case in cases:
+        kinds.setdefault(repr(warm_up_key(runner, case)), case)
+    first, *rest = list(kinds.values()) or [None]
+    if first is None:
+        return 0
+    helpers: list = []
+
+    def start_helpers(name: str, count: int) -> None:
+        if helpers or not rest or processes < 2:
+            return
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("spawn")
+        for case in rest[: processes - 1]:
+            proc = ctx.Process(target=_warm_up_child, args=(runner, case), daemon=True)
+            proc.start()
+            helpers.append(proc)
+        if say is not None:
+            say(f"compiling the numerical kernels of {len(helpers)} more kind(s) of case "
+                "in parallel ...")
+
+    with CompileWatch(start_helpers):
+        warm_up(runner, first)
+    for proc in helpers:
+        proc.join()
+    for case in rest:
+        warm_up(runner, case)
+    return len(kinds)
+
+
 class ProgressFile:
     """``progress(done_s, total_s)`` callback writing the simulated seconds of a running case
     to a small file (at most every ``interval_s``), which the study's display reads."""

@@ -252,3 +252,12 @@ def test_kinds_after_the_first_compile_in_parallel(tmp_path, monkeypatch):
         p.unlink()
     warm_up_all(marker_runner, cases, processes=1)
     assert {p.read_text() for p in tmp_path.glob("*.pid")} == {str(os.getpid())}
+
+
+def test_warm_up_of_a_bad_runner_leaves_the_failure_to_the_case():
+    from awdcli.metrics import MetricContext
+    from awdcli.metrics.registry import MetricRequest
+
+    oc = execute_case(CaseTask("c", "h", {}, "nosuch.module:f", MetricRequest((), ()),
+                               MetricContext(wheelbase_m=2.8, mass_kg=2000.0, drag_factor_N_per_mps2=1.0)))
+    assert oc.status.startswith("failed: ") and "nosuch" in oc.status

@@ -147,16 +147,15 @@ def warm_up(runner: Runner, case: Any) -> None:
     Calls the runner's ``warm_up`` attribute when it has one, once per process and kernel key
     (:func:`warm_up_key`). A failure is left to the case itself to report.
     """
-    name = (runner_name(runner), warm_up_key(runner, case))
-    if name in _WARM:
-        return
-    _WARM.add(name)
-    warm = getattr(load_runner(runner), "warm_up", None)
-    if not callable(warm):
-        return
     try:
-        warm(case)
-    except Exception:  # noqa: BLE001 - the case run reports its own failure
+        name = (runner_name(runner), warm_up_key(runner, case))
+        if name in _WARM:
+            return
+        _WARM.add(name)
+        warm = getattr(load_runner(runner), "warm_up", None)
+        if callable(warm):
+            warm(case)
+    except Exception:  # noqa: BLE001 - the case run reports its own failure (a bad runner too)
         pass
 
 

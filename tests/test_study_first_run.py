@@ -92,7 +92,7 @@ def test_notice_shown_only_when_something_compiles():
     with compile_notice(stream=buf):
         fresh_kernel()(np.ones(2))
     text = buf.getvalue()
-    assert text.startswith(COMPILING) and "compiled " in text and "numerical kernels in" in text
+    assert text.startswith(COMPILING) and "compiled " in text and " in " in text
     buf = io.StringIO()
     with compile_notice(stream=buf):
         np.ones(2).sum()
@@ -168,11 +168,21 @@ def test_every_command_says_when_it_compiles(monkeypatch):
 
 
 def test_nested_notices_show_once():
+    """The outer notice shows the compiling, each one at its end what was compiled inside it
+    and not yet said."""
     outer, inner = io.StringIO(), io.StringIO()
     with compile_notice(stream=outer):
         with compile_notice(stream=inner):
             fresh_kernel()(np.ones(2))
-    assert inner.getvalue() == "" and outer.getvalue().count(COMPILING) == 1
+        assert outer.getvalue().count(COMPILING) == 1 and COMPILING not in inner.getvalue()
+        assert inner.getvalue().startswith("compiled ")
+        n_said = len(outer.getvalue())
+    assert len(outer.getvalue()) == n_said  # nothing more compiled: nothing more said
+    with compile_notice(stream=outer):
+        with compile_notice(stream=inner):
+            pass
+        fresh_kernel()(np.ones(2))
+    assert outer.getvalue()[n_said:].count("compiled ") == 1
 
 
 def test_log_says_at_once_that_cases_start():

@@ -40,9 +40,10 @@ def _fmt(seconds: Optional[float]) -> str:
     return f"{seconds // 60}:{seconds % 60:02d}"
 
 
-#: Notices open (an inner one leaves the showing to the outer one) and live displays of a
-#: study running (a notice does not start a second live display over one).
-_OPEN = {"notices": 0, "live": 0}
+#: Notices open (an inner one leaves the live display to the outer one), the compilations
+#: already reported by a closed inner notice, and the live displays of a study running (a
+#: notice does not start a second live display over one).
+_OPEN = {"notices": 0, "reported": 0, "reported_s": 0.0, "live": 0}
 
 
 @contextmanager
@@ -52,16 +53,18 @@ def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
     Nothing is shown when every kernel comes from the cache. Otherwise, from the first kernel
     on: on a terminal a live line while kernels compile (kernels compiled, the one compiling,
     elapsed time); in a log a line when compiling starts. When the block ends, one line says
-    how many kernels were compiled in how long. Blocks may nest (the outermost one shows); while
-    a study's live display is open, kernels compiled are only counted.
+    how many kernels were compiled in how long. Blocks may nest: the outermost one shows the
+    live line, each says at its end what was compiled inside it and not yet said. While a
+    study's live display is open, kernels compiled are only counted.
     """
-    if not enabled or _OPEN["notices"]:
+    if not enabled:
         yield
         return
     from awdcli.sim.compile_watch import CompileWatch
 
     stream = stream or sys.stderr
     state: dict = {}
+    nested = _OPEN["notices"] > 0
 
     def on_compile(name: str, count: int) -> None:
         if _OPEN["live"]:
@@ -88,7 +91,8 @@ def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
         if bar is not None:
             bar.stop()
 
-    watch = CompileWatch(on_compile, on_idle)
+    watch = CompileWatch(None if nested else on_compile, None if nested else on_idle)
+    said, said_s = _OPEN["reported"], _OPEN["reported_s"]
     _OPEN["notices"] += 1
     try:
         with watch:
@@ -96,9 +100,14 @@ def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
     finally:
         _OPEN["notices"] -= 1
         on_idle()
-        if watch.count:
-            print(f"compiled {watch.count} numerical kernels in {watch.seconds:.0f} s "
-                  "(cached for later runs)", file=stream, flush=True)
+        count = watch.count - (_OPEN["reported"] - said)
+        seconds = max(watch.seconds - (_OPEN["reported_s"] - said_s), 0.0)
+        if count > 0:
+            kernels = "kernel" if count == 1 else "kernels"
+            print(f"compiled {count} numerical {kernels} in {seconds:.0f} s (cached for later runs)",
+                  file=stream, flush=True)
+            _OPEN["reported"] += count
+            _OPEN["reported_s"] += seconds
 
 
 class StudyProgress:

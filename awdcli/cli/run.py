@@ -8,16 +8,19 @@ from typing import Optional
 
 import typer
 
-from awdcli.cli.contract import handle_errors, print_json
+from awdcli.cli.contract import check_max_cases, handle_errors, output_folder, print_json
 from awdcli.errors import InputError
+from awdcli.study.matrix import MAX_CASES
 
 HELP = (
     "Run a study: every case of its matrix, with metrics, ratings and figures.\n\n"
     "Cases run in parallel processes (--jobs, default: the number of cores) or on a Dask "
     "cluster (--executor dask --scheduler ADDRESS). Results are cached in OUT by the "
     "content hash of each case's resolved inputs: running again only computes changed or "
-    "missing cases (--force recomputes all); an interrupted run resumes where it stopped.\n\n"
-    "Writes OUT/summary.csv and .parquet, OUT/ratings.csv, "
+    "missing cases (--force recomputes all); an interrupted run resumes where it stopped. "
+    "The first run of an installation compiles the numerical kernels once (about a minute, "
+    "shown on stderr); progress shows each running case in simulated seconds.\n\n"
+    "Writes into OUT (default runs/<study name>): OUT/summary.csv and .parquet, OUT/ratings.csv, "
     "OUT/cases/<id>/timeseries.parquet, OUT/figures/ and OUT/study.resolved.yaml. Exit code "
     "0 when every case succeeded, 1 when some failed (each recorded with its reason), 2 for "
     "invalid input.\n\n"
@@ -25,8 +28,12 @@ HELP = (
 )
 
 
-def _default_out(study: Path) -> Path:
-    return Path("runs") / study.stem
+def default_out(study_name: str) -> Path:
+    """The run directory of a study without ``--out``: ``runs/<study name>``, the study's
+    ``name`` made a safe folder name as case ids are (``layouts-traction``)."""
+    from awdcli.study.spec import study_folder_name
+
+    return Path("runs") / study_folder_name(study_name)
 
 
 def _records(df) -> list[dict]:
@@ -52,6 +59,7 @@ def register(app: typer.Typer) -> None:
         runner: str = typer.Option("awdcli.manoeuvres.simulate:run_case", "--runner", help="Case runner as module:function (default: the simulator)."),
         no_figures: bool = typer.Option(False, "--no-figures", help="Skip the figures."),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display."),
+        max_cases: int = typer.Option(MAX_CASES, "--max-cases", help="Largest study matrix accepted (cases before exclusions)."),
     ) -> None:
         from awdcli.study.engine import run_study
         from awdcli.study.executors import make_executor
@@ -66,9 +74,11 @@ def register(app: typer.Typer) -> None:
             raise InputError(f"must be >= 1, got {jobs}", "<command line>", "--jobs")
         if executor != "dask" and scheduler:
             raise InputError("--scheduler needs --executor dask", "<command line>", "--scheduler")
+        check_max_cases(max_cases)
         load_runner(runner)  # fail early on a bad --runner
-        prepared = prepare_study_file(study, runner=runner, output_format=output_format)
-        out_dir = out or _default_out(study)
+        prepared = prepare_study_file(study, runner=runner, output_format=output_format,
+                                      max_cases=max_cases)
+        out_dir = output_folder(out or default_out(prepared.spec.name))
         ex = make_executor(executor, jobs, scheduler, worker_timeout)
         res = run_study(prepared, out_dir, ex, force=force, progress=not quiet, figures=not no_figures)
         counts = {"cases": len(res.summary), "ok": int((res.summary["status"] == "ok").sum()),

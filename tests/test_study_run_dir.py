@@ -225,7 +225,7 @@ def test_closed_output_pipe_does_not_stop_the_run(tmp_path):
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     first = proc.stdout.readline()
     proc.stdout.close()
-    assert first.startswith("[1/4] ")
+    assert first.startswith("4 case(s) to compute")  # the first progress line
     assert proc.wait(timeout=120) == 0
     summary = (out / "summary.csv").read_text().splitlines()
     assert len(summary) == 5

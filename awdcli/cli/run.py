@@ -52,7 +52,7 @@ def register(app: typer.Typer) -> None:
         jobs: Optional[int] = typer.Option(None, "--jobs", "-j", help="Parallel worker processes [default: cores]."),
         executor: str = typer.Option("local", "--executor", help="local (processes) or dask."),
         scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address (with --executor dask)."),
-        worker_timeout: float = typer.Option(60.0, "--worker-timeout", help="With --executor dask: seconds without any worker before the waiting cases fail (exit 1)."),
+        worker_timeout: float = typer.Option(60.0, "--worker-timeout", help="With --executor dask: time without any worker before the waiting cases fail (exit 1) [s]."),
         force: bool = typer.Option(False, "--force", help="Recompute every case, ignoring the cache."),
         fmt: str = typer.Option("text", "--format", help="text, or json (the summary on stdout)."),
         output_format: Optional[str] = typer.Option(None, "--timeseries-format", help="parquet or csv (default: the study's output.format)."),

@@ -254,3 +254,46 @@ def test_implausible_rows_are_warned(tmp_path):
     assert any(f"row {first}, {first + 1}" in w and "temperature 353" in w and "-60..300 C" in w
                for w in warn), warn
     assert any(f"row {first}" in w and "below 1 cSt" in w for w in warn), warn
+
+
+def test_thesis_slope_with_a_sloped_base_fluid_writes_what_it_fitted(tmp_path):
+    # the fluid file must carry the slope the fit used: the thesis's, not the base's 763 K
+    base = tmp_path / "sloped.yaml"
+    import yaml as _y
+    from awdcli.config import load_fluid
+    cfg = load_fluid("lsd2").model_dump(exclude_computed_fields=True)
+    cfg.update(name="sloped", temperature_law="dow_corning", dow_corning_slope_K=763.0,
+               temperature_constant_A=None)
+    base.write_text(_y.safe_dump(cfg))
+    f = write_csv(tmp_path / "d.csv", sweeps(1))
+    out = tmp_path / "f.yaml"
+    res = runner.invoke(app, ["fit-rheology", str(f), "--out", str(out), "--base", str(base),
+                              "--temperature-law", "dow_corning", "--dow-corning-slope", "thesis",
+                              "--shift-critical-rate", "--format", "json"])
+    assert res.exit_code == 0, res.output
+    g = json.loads(res.stdout)["global_fit"]
+    assert g["dow_corning_slope_source"] == "thesis"
+    fl = _y.safe_load(out.read_text())
+    assert fl.get("dow_corning_slope_K") is None  # the law's default: the thesis's slope
+    p = r.from_config(load_fluid(str(out)))
+    assert r.nu_zero_shear(423.15, p) == pytest.approx(
+        r.nu_dow_corning_array(423.15, g["nominal_viscosity_m2_per_s"]), rel=1e-9)
+    assert any("the thesis's 722.5" in n for n in fl["notes"])
+
+
+def test_step_level_standard_errors_are_reported():
+    # a systematic offset per step (about 1 K of temperature error) correlates the points of a
+    # step: the pointwise errors of nu0 and B are then too small, the steps' law gives honest ones
+    rng = np.random.default_rng(3)
+    hits_point, hits_step = [], []
+    for seed in range(20):
+        data = sweeps(200 + seed)
+        data = [(t, g, nu * 10.0 ** (0.008 * rng.standard_normal())) for t, g, nu in data]
+        res = fit.fit_rheometer([np.mean(t) + 273.15 for t, _, _ in data],
+                                [(g, nu, t + 273.15) for t, g, nu in data],
+                                law="dow_corning", shift_critical_rate=True)
+        rep = fit.report(res)["global_fit"]
+        err = abs(rep["dow_corning_slope_K"] - B_K)
+        hits_point.append(err < 2 * rep["dow_corning_slope_K_se"])
+        hits_step.append(err < 2 * rep["step_level_se"]["dow_corning_slope_K_se"])
+    assert np.mean(hits_step) >= 0.8 > np.mean(hits_point)

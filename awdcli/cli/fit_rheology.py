@@ -269,11 +269,9 @@ def register(app: typer.Typer) -> None:
         if law is Law.log_log and gf.loglog_constant_A_se is None:
             notes.append(f"temperature constant A held at {gf.loglog_constant_A:g}")
         if law is Law.dow_corning:
-            notes.append(
-                f"Dow Corning slope B = {gf.dow_corning_slope_K:.5g} K "
-                + ("fitted" if gf.dow_corning_slope_K_se is not None else "held (thesis eq. 5.2 form)"
-                   if not held_b else "held from the base fluid")
-            )
+            how = {"fitted": "fitted", "held": f"held at {base_fluid.name}'s value",
+                   "thesis": "the thesis's 722.5 + 3.2e-5 nu0[cSt] (eq. 5.2)"}[gf.slope_source]
+            notes.append(f"Dow Corning slope B = {gf.dow_corning_slope_K:.5g} K: {how}")
         cfg = fitted_config(
             lambda: vfit.fluid_config(
                 result, base_fluid, fluid_name, f"silicone fluid fitted from {Path(src).name}",

@@ -362,6 +362,14 @@ class GlobalFit:
     r2, rmse_log10 : float
         Of log10(nu) over all points [-].
     n_points : int
+    slope_source : str
+        Dow Corning law: where B comes from, ``"fitted"``, ``"held"`` (a given value) or
+        ``"thesis"`` (``722.5 + 3.2e-5 nu0``); ``""`` for the log-log law.
+
+    The standard errors treat the points as independent.  A systematic offset per step (a
+    temperature reading off by 1 K, a sample change) correlates the points of a step; the
+    step-level standard errors of nu0 and A or B are then those of the temperature law
+    fitted to the steps (:class:`TemperatureFit`, steps - 2 degrees of freedom).
     """
 
     law: str
@@ -379,6 +387,7 @@ class GlobalFit:
     r2: float
     rmse_log10: float
     n_points: int
+    slope_source: str = ""
 
     def nu_t(self, temperature_K):
         """Zero-shear viscosity of the fitted law [m^2/s] at ``temperature_K`` [K]."""
@@ -468,6 +477,9 @@ def fit_global(
         b, b_se = float(sol.x[1]), standard_error(cov, 1)
     else:
         b = float(rheology.dow_corning_slope(nu0, b_fixed))
+    source = ""
+    if law == "dow_corning":
+        source = "fitted" if fit_t else ("held" if b_fixed > 0.0 else "thesis")
     gc = 10.0 ** sol.x[1 + k]
     res = -sol.fun
     return GlobalFit(
@@ -486,6 +498,7 @@ def fit_global(
         r2=r_squared(ly, ly - res),
         rmse_log10=float(np.sqrt(np.mean(res**2))),
         n_points=int(g.size),
+        slope_source=source,
     )
 
 
@@ -694,8 +707,15 @@ def report(result: RheologyFit) -> dict:
         "critical_shear_rate_se_per_s": finite_or_none(gf.shear_rate_crit_se_1ps),
         "slope_m": finite_or_none(gf.slope_m),
         "slope_m_se": finite_or_none(gf.slope_m_se),
+        "dow_corning_slope_source": gf.slope_source or None,
         "r2": finite_or_none(gf.r2),
         "rmse_log10": finite_or_none(gf.rmse_log10),
+        # standard errors robust to a systematic offset per step: the steps' law
+        "step_level_se": None if t is None else {
+            "nominal_viscosity_se_m2_per_s": finite_or_none(t.nu0_se_m2ps),
+            "temperature_constant_A_se": finite_or_none(t.loglog_constant_A_se),
+            "dow_corning_slope_K_se": finite_or_none(t.dow_corning_slope_K_se),
+        },
     }
     out["nominal_viscosity_m2_per_s"] = result.nu0_m2ps
     out["critical_shear_rate_per_s"] = result.shear_rate_crit_1ps
@@ -736,11 +756,9 @@ def fluid_config(
 
     gf = result.global_fit
     a = base.temperature_constant_A if gf.loglog_constant_A is None else gf.loglog_constant_A
-    b = None
-    if law == "dow_corning" and gf.dow_corning_slope_K_se is not None:
-        b = gf.dow_corning_slope_K  # fitted: the fluid keeps its own slope
-    elif law == "dow_corning":
-        b = base.dow_corning_slope_K if base.temperature_law == "dow_corning" else None
+    # the fluid keeps its own slope when it was fitted or held at a given value; the
+    # thesis's slope is the law's default (no field)
+    b = gf.dow_corning_slope_K if gf.slope_source in ("fitted", "held") else None
     values = base.model_dump(include=set(FluidConfig.model_fields))
     values.update(
         name=name,

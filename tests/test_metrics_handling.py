@@ -159,3 +159,67 @@ def test_plateaus_named_by_target_speed():
     m = handling.steady_state_metrics(ch, MetricContext(smooth_s=0.0))
     assert m["yaw_rate_gain_40kmh_1ps"] == pytest.approx(0.1 * 38.6 / 3.6, rel=1e-6)
     assert "yaw_rate_gain_39kmh_1ps" not in m
+
+
+def sliding_history(K_deg_per_g=2.0, v_kmh=40.0, n_lin=1201, n_tail=800):
+    """A ramp steer with a clean linear part (a_y 0 -> 3 m/s^2, constant speed, steady turn)
+    followed by a sliding tail: the rear slip angle runs past 10 deg, the speed falls from 40
+    to 35 km/h, the lateral acceleration dips back into the fitted range and then reaches its
+    maximum of 3.5 m/s^2, while the steer grows fast and the vehicle is no longer in a steady
+    turn (sideslip growing)."""
+    v = v_kmh / 3.6
+    t1 = np.linspace(0.0, 12.0, n_lin)
+    ay1 = np.linspace(0.0, 3.0, n_lin)
+    st1 = DEG * L * ay1 / v**2 + K_deg_per_g * ay1 / G
+    t2 = 12.0 + np.linspace(0.01, 8.0, n_tail)
+    s2 = np.linspace(0.0, 1.0, n_tail)
+    ay2 = 3.0 - 1.0 * np.sin(np.pi * s2) + 0.5 * s2  # dips to about 2.2 m/s^2, then 3.5
+    v2 = np.linspace(v, 35 / 3.6, n_tail)
+    st2 = np.linspace(st1[-1], st1[-1] + 12.0, n_tail)
+    t = np.concatenate([t1, t2])
+    ay = np.concatenate([ay1, ay2])
+    speed = np.concatenate([np.full(n_lin, v), v2])
+    steer = np.concatenate([st1, st2])
+    beta = np.concatenate([np.full(n_lin, -0.5), np.linspace(-0.5, -12.0, n_tail)]) / DEG  # [rad]
+    rear = np.concatenate([np.linspace(0.0, 3.0, n_lin), np.linspace(3.0, 40.0, n_tail)])
+    front = np.concatenate([np.linspace(0.0, 4.0, n_lin), np.linspace(4.0, 8.0, n_tail)])
+    # in the tail part of a_y is the sideslip change, not the steady turn: r V < a_y
+    r = np.concatenate([ay1 / v, 0.7 * ay2 / v2])
+    return pd.DataFrame({
+        "time_s": t, "steer_deg": steer, "ay_mps2": ay, "speed_kmh": speed * 3.6,
+        "target_speed_kmh": np.full(len(t), v_kmh), "yaw_rate_radps": r,
+        "vx_mps": speed * np.cos(beta), "vy_mps": speed * np.sin(beta),
+        "slip_angle_FL_deg": front, "slip_angle_FR_deg": front,
+        "slip_angle_RL_deg": rear, "slip_angle_RR_deg": rear,
+    })
+
+
+@pytest.mark.parametrize("K", [-1.0, 2.0, 5.0])
+def test_gradient_from_the_linear_part_ignores_the_sliding_tail(K):
+    ch = sliding_history(K)
+    ctx = MetricContext(wheelbase_m=L, smooth_s=0.0)
+    m = handling.ramp_steer_metrics(ch, ctx)
+    assert m["understeer_gradient_deg_per_g"] == pytest.approx(K, abs=1e-6)
+    # the declared range 0.5-3 m/s^2 is fitted and reported, the tail (a_y 3-3.5) is not
+    assert m["understeer_fit_min_lateral_acc_mps2"] == pytest.approx(0.5, abs=0.01)
+    assert m["understeer_fit_max_lateral_acc_mps2"] == pytest.approx(3.0, abs=0.01)
+    assert m["max_steady_lateral_acc_mps2"] == pytest.approx(3.0, abs=0.01)
+    assert m["max_lateral_acceleration_mps2"] == pytest.approx(3.5)
+    # the speed leaves the 5 % band at 38 km/h, after the rear slip angle passes 10 deg
+    onset = handling.sliding_onset(ch, ctx)
+    assert onset["slip_angle"] < onset["speed_loss"]
+    assert m["sliding_onset_lateral_acc_mps2"] == m["slip_angle_limit_lateral_acc_mps2"]
+    assert 2.0 < m["sliding_onset_lateral_acc_mps2"] < 3.0
+    hc = handling.handling_curve(ch, ctx)
+    assert hc["quasi_steady"].iloc[1100] and not hc["quasi_steady"].iloc[1400:].any()
+
+
+def test_speed_loss_ends_the_quasi_steady_part():
+    ch = sliding_history(2.0)
+    for w in ("FL", "FR", "RL", "RR"):
+        ch[f"slip_angle_{w}_deg"] = 1.0  # no slip-angle limit: only the speed loss tells
+    ctx = MetricContext(wheelbase_m=L, smooth_s=0.0)
+    m = handling.ramp_steer_metrics(ch, ctx)
+    assert math.isnan(m["slip_angle_limit_lateral_acc_mps2"])
+    assert m["sliding_onset_lateral_acc_mps2"] == m["speed_loss_lateral_acc_mps2"]
+    assert m["understeer_gradient_deg_per_g"] == pytest.approx(2.0, abs=1e-6)

@@ -38,25 +38,127 @@ def test_towing_force_acts_on_the_gross_mass():
     assert abs(du - (-tow / 2519.93)) > 0.05 * tow / 2519.93
 
 
-@pytest.mark.parametrize("method", ["rk4", "LSODA"])
-def test_drawbar_pull_ends_at_standstill_when_one_axle_keeps_rolling(method):
-    # O-VC-O with the softest fluid: the rear axle reaches full slip while the weakly coupled
-    # front axle still rolls, so the mean driven slip stays below stop_slip; the test ends when
-    # the towing force has pulled the vehicle to a standstill, never dragging it backwards
+def _run_drawbar(layout, manoeuvre, soil="clay", method="rk4"):
     from awdcli.manoeuvres.simulate import run_case
 
     case = load_case({
-        "vehicle": "defender110", "soil": "clay", "layout": {"code": "O-VC-O", "centre": {"type": "vc", "fluid": "D"}},
-        "manoeuvre": {"type": "drawbar_pull", "settle_time_s": 0.5, "towing_force_rate_N_per_s": 4000.0,
-                      "duration_s": 20.0},
+        "vehicle": "defender110", "soil": soil, "layout": layout,
+        "manoeuvre": {"type": "drawbar_pull", **manoeuvre},
         "solver": {"method": method, "output_step_s": 0.02},
     })
-    res = run_case(case)
+    return case, run_case(case)
+
+
+@pytest.fixture(scope="module")
+def held_at_full_slip():
+    # O-L-O on clay: the load grows from 6 kN at 300 N/s to full slip, where its capacity is
+    # held for 2 s: the load can then hold back far more than the tyres deliver
+    man = {"settle_time_s": 1.0, "initial_towing_force_N": 6000.0, "towing_force_rate_N_per_s": 300.0,
+           "duration_s": 60.0, "hold_s": 2.0}
+    return _run_drawbar("O-L-O", man)
+
+
+def test_load_never_drives_the_vehicle_backwards(held_at_full_slip):
+    from awdcli.manoeuvres.plan import plan_manoeuvre
+    from awdcli.sim.tables import table_linear
+
+    case, res = held_at_full_slip
+    ch = res.channels
+    kinds = [e["kind"] for e in res.meta["events"]]
+    assert "load" in kinds and res.meta["terminated"] == "stop condition reached"
+    t_hold = next(e["time_s"] for e in res.meta["events"] if e["kind"] == "load")
+    assert ch["time_s"].iloc[-1] == pytest.approx(t_hold + 2.0, abs=0.03)
+    (stage,) = plan_manoeuvre(case.manoeuvre, case.vehicle)
+    p = stage.driver
+    cap = np.array([table_linear(t, p.tow_t, p.tow_v) for t in ch["time_s"]])
+    cap = np.where(ch["time_s"] >= t_hold, table_linear(t_hold, p.tow_t, p.tow_v), cap)
+    tow = ch["towing_force_N"].to_numpy()
+    vx = ch["vx_mps"].to_numpy()
+    assert vx.min() > 0.0  # held back to a crawl, never dragged backwards
+    assert (tow >= 0.0).all() and (tow <= cap + 1e-6).all()
+    crawl = case.manoeuvre.crawl_speed_mps
+    hold = ch["time_s"].to_numpy() > t_hold + 1.0
+    # at full slip the capacity exceeds what the tyres pull: the vehicle crawls, and the
+    # towing force is what holds it there (the pull of the tyres), not the capacity
+    assert (vx[hold] < crawl).all()
+    fx = sum(ch[f"Fx_{w}_N"] for w in ("FL", "FR", "RL", "RR")).to_numpy()
+    assert tow[hold] == pytest.approx(fx[hold], rel=0.01)
+    assert (tow[hold] < 0.97 * cap[hold]).all()
+
+
+def test_quasi_steady_criterion_holds_at_the_reported_maximum(held_at_full_slip):
+    from awdcli.metrics import traction
+    from awdcli.metrics.series import smooth
+    from awdcli.study.load import context_from_case
+
+    case, res = held_at_full_slip
+    ch = res.channels
+    ctx = context_from_case(case)
+    m = traction.traction_metrics(ch, ctx)
+    t = ch["time_s"].to_numpy()
+    fd = smooth(traction.drawbar_pull(ch, ctx), t, ctx.smooth_s)
+    ma = ctx.mass_kg * smooth(ch["ax_mps2"].to_numpy(), t, ctx.smooth_s)
+    k = int(np.argmin(np.abs(fd - m["max_drawbar_pull_N"])))
+    assert fd[k] == pytest.approx(m["max_drawbar_pull_N"], rel=1e-9)
+    assert abs(ma[k]) < 0.02 * fd[k]
+    assert m["inertia_ratio_at_max_drawbar_pull"] == pytest.approx(abs(ma[k]) / fd[k], rel=1e-9)
+    # the towing force balances the pull there (the load, not the inertia, holds the vehicle)
+    assert ch["towing_force_N"].iloc[k] == pytest.approx(fd[k], rel=0.025)
+    # the largest pull of the moving vehicle is not quasi-steady: it is read while the vehicle
+    # decelerates towards full slip, and the reported maximum is below it
+    moving = ch["vx_mps"].to_numpy() > traction.MIN_SPEED_MPS
+    j = int(np.argmax(np.where(moving, fd, -np.inf)))
+    assert abs(ma[j]) > 0.02 * fd[j]
+    assert m["max_drawbar_pull_N"] < fd[j]
+
+
+@pytest.mark.parametrize("method", ["rk4", "LSODA"])
+def test_drawbar_pull_ends_at_the_crawl_when_one_axle_keeps_rolling(method):
+    # O-VC-O with the softest fluid: the rear axle reaches full slip while the weakly coupled
+    # front axle still rolls, so the mean driven slip stays below stop_slip; full slip is
+    # reached when the load has pulled the vehicle down to its crawl, never backwards
+    case, res = _run_drawbar({"code": "O-VC-O", "centre": {"type": "vc", "fluid": "D"}},
+                             {"settle_time_s": 0.5, "towing_force_rate_N_per_s": 4000.0, "duration_s": 20.0},
+                             method=method)
     ch = res.channels
     assert res.meta["terminated"] == "stop condition reached"
     assert ch["time_s"].iloc[-1] < 19.0
-    assert ch["vx_mps"].min() > -0.05
-    assert ch["vx_mps"].iloc[-1] < 0.1
+    assert ch["vx_mps"].min() > 0.0
+    assert ch["vx_mps"].iloc[-1] < 2.0 * case.manoeuvre.crawl_speed_mps
     rear = 0.5 * (ch["slip_RL"] + ch["slip_RR"]).iloc[-1]
     front = 0.5 * (ch["slip_FL"] + ch["slip_FR"]).iloc[-1]
     assert rear > 0.9 > front
+
+
+@pytest.mark.slow
+def test_held_load_lets_the_viscous_coupling_hump_and_recover_traction():
+    # thesis 6.3.3.1 (lines ~7509-7537): O-VC-O on clay reaches full slip on the rear axle with
+    # the coupling in shear mode; the load is then held at 90 % of the pull at full slip.  The
+    # rear axle spins, the coupling heats and humps, both axles then drive and the vehicle
+    # pulls the same load again at speed, at a moderate slip ("a better chance to recover
+    # traction").
+    from awdcli.metrics import devices
+    from awdcli.metrics.context import MetricContext
+
+    case, res = _run_drawbar("O-VC-O", {"settle_time_s": 1.0, "towing_force_rate_N_per_s": 1000.0,
+                                        "hold_s": 30.0, "hold_fraction": 0.9})
+    ch = res.channels
+    t = ch["time_s"].to_numpy()
+    t_hold = next(e["time_s"] for e in res.meta["events"] if e["kind"] == "load")
+    t_hump = devices.device_metrics(ch, MetricContext())["hump_onset_time_centre_s"]
+    assert t_hold < t_hump < t_hold + 30.0
+    tow = ch["towing_force_N"].to_numpy()
+    vx = ch["vx_mps"].to_numpy()
+    front = 0.5 * (ch["slip_FL"] + ch["slip_FR"]).to_numpy()
+    rear = 0.5 * (ch["slip_RL"] + ch["slip_RR"]).to_numpy()
+    before = (t > t_hump - 3.0) & (t < t_hump)
+    after = t > t_hump + 4.0
+    assert after.sum() > 50
+    # before the hump: rear axle at full slip, front axle rolling, the vehicle held to a crawl
+    assert rear[before].min() > 0.9 and front[before].max() < 0.2
+    assert vx[before].max() < case.manoeuvre.crawl_speed_mps + 0.01
+    # after the hump: the same held load pulled at more than 9 km/h with both axles below 0.5 slip
+    held = tow[after].mean()
+    assert np.ptp(tow[after]) < 1e-6 * held
+    assert vx[after].mean() > 2.5 and vx[after].min() > 2.0
+    assert rear[after].mean() < 0.5 and front[after].mean() < 0.5

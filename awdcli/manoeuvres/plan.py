@@ -16,16 +16,24 @@ Readings and defaults (the thesis gives the manoeuvres in prose, 4.4 and 6.2):
   step); the clutch is open and the throttle released for the gearbox's ``shift_time_s``, the
   clutch then re-engages over ``ENGAGE_S`` and the throttle is re-applied over
   ``THROTTLE_RAMP_S``.
-* ``drawbar_pull`` (6.2.1): lowest gear, read as first gear in the transfer box's low range
-  (``DRAWBAR_RANGE``; at 15 km/h the engine then turns at about 4100 rpm, below the governed
-  speed, and the engine can drive the wheels to full slip; in the high range it lugs down at
-  about 7 kN of pull on clay before the wheels slip); the PID holds the driven wheels' mean circumferential
-  speed ``omega r_d`` at the target (15 km/h); the towing force at the hitch is zero for
-  ``settle_time_s``, then grows from ``initial_towing_force_N`` at the set rate.  As the pull
-  grows the wheels keep their speed while the vehicle slows down, so the slip sweeps from
-  free rolling to full slip; the test ends when the mean driven-wheel slip reaches
-  ``stop_slip``, when the vehicle comes to a standstill (one axle at full slip while the
-  other still rolls, as with a weak viscous coupling), or at ``duration_s``.  No braking by the controller.
+* ``drawbar_pull`` (6.2.1, fig. 6.8): lowest gear, read as first gear in the transfer box's
+  low range (``DRAWBAR_RANGE``; at 15 km/h the engine then turns at about 4100 rpm, below the
+  governed speed, and the engine can drive the wheels to full slip; in the high range it lugs
+  down at about 7 kN of pull on clay before the wheels slip).  The PID controls the throttle
+  so that the driven wheels' mean circumferential speed ``omega r_d`` stays at the set speed
+  (15 km/h): with the gear fixed this is the engine speed, as the driver of a real test keeps
+  "the engine revolutions and hence the vehicle speed" (6.2.1); the ground speed is not
+  controlled and falls as the slip grows.  Behind the vehicle a load vehicle brakes
+  (:mod:`awdcli.sim.driver`, ``load_vehicle``): its braking capacity is zero for
+  ``settle_time_s``, then grows from ``initial_towing_force_N`` at
+  ``towing_force_rate_N_per_s``; the towing force is that capacity, faded to zero below
+  ``crawl_speed_kmh``, so it holds the vehicle back to a crawl but never drags it backwards.
+  The slip sweeps from free rolling to full slip: the mean driven-wheel slip reaches
+  ``stop_slip``, or the load has pulled the vehicle down to the crawl (one axle at full slip
+  while the other still rolls, as with a weak viscous coupling).  There the test ends, or,
+  with ``hold_s > 0``, the load is held for ``hold_s`` (at the capacity reached, or at
+  ``hold_fraction`` of the drawbar pull at full slip) so that a visco device heats and may
+  hump.  The stage lasts at most ``duration_s + hold_s``.  No braking by the controller.
 * ``step_steer`` (fig. 4.18): mean road-wheel angle ramped from 0 to ``steer_deg`` in
   ``ramp_time_s`` from ``start_time_s``, then held; PID on the vehicle speed.
 * ``lane_change`` (fig. 4.19): four triangles of ``triangle_time_s`` each from
@@ -284,7 +292,8 @@ def _plan(m, vehicle) -> list[Stage]:
         rng = str(getattr(m, "transfer_range", DRAWBAR_RANGE) or DRAWBAR_RANGE)
         check_gear_speed(v, int(m.gear), facts, "manoeuvre.speed_kmh", low_range=rng == "low")
         t0 = float(m.settle_time_s)
-        T = float(m.duration_s)
+        hold = float(m.hold_s)
+        T = float(m.duration_s) + hold
         f0 = float(m.initial_towing_force_N)
         rate = float(m.towing_force_rate_N_per_s)
         pts = [(0.0, 0.0), (t0, 0.0), (t0, f0), (max(T, t0 + 1e-6), f0 + rate * max(T - t0, 1e-6))]
@@ -298,6 +307,8 @@ def _plan(m, vehicle) -> list[Stage]:
             gear=None,
             shift_time_s=facts.shift_time_s,
         )
+        p = p._replace(load_vehicle=True, crawl_speed_mps=float(m.crawl_speed_mps), hold_s=hold,
+                       hold_fraction=0.0 if m.hold_fraction is None else float(m.hold_fraction))
         st = Stage(p, T, v, int(m.gear), launch=False, stop_mode=STOP_SLIP, stop_slip=float(m.stop_slip),
                    stop_after_s=t0, target_speed_mps=v, transfer_range=rng)
         st.breaks = _stage_breaks(p)

@@ -32,6 +32,9 @@ class MetricContext:
     smooth_s : float
         Moving-average window [s] applied to quasi-steady curves (drawbar pull, efficiency,
         lateral acceleration) before taking maxima.
+    pull_levels_N : tuple of floats
+        Drawbar pull levels [N] at which the efficiencies are reported
+        (``{name}_at_{x}kN``, :func:`awdcli.metrics.traction.efficiency_metrics`).
     """
 
     wheelbase_m: Optional[float] = None
@@ -41,5 +44,6 @@ class MetricContext:
     rolling_radius_m: Optional[tuple[float, float, float, float]] = None
     speeds_kmh: tuple[float, ...] = (20.0, 40.0, 50.0, 60.0)
     smooth_s: float = 0.25
+    pull_levels_N: tuple[float, ...] = (2000.0, 4000.0, 6000.0, 8000.0)
     g_mps2: float = G_MPS2
     extra: dict = field(default_factory=dict)

@@ -4,11 +4,24 @@ Device channels are named ``device_torque_{name}_Nm``, ``device_core_temp_{name}
 ``device_housing_temp_{name}_C``, ``device_pressure_{name}_Pa`` and ``device_mode_{name}``;
 shaft torques ``shaft_torque_{name}_Nm`` (propeller shafts ``front_prop`` and ``rear_prop``).
 
-Wind-up torque (thesis 6.3.1, locked centre differential): the torque that circulates
-between the axles instead of driving the vehicle.  It is read here from the two propeller
-shaft torques: when they have opposite signs, one axle drives the driveline backwards and the
-circulating part is ``min(|T_front|, |T_rear|)``; when they have the same sign none
-circulates.  ``wind_up_torque_Nm`` is the maximum over the run.
+Torque locked into the driveline (thesis 6.3.1, locked centre differential), from the two
+propeller shaft torques ``T_front`` and ``T_rear`` [N m] and the wheels' powers:
+
+* bias torque ``T_bias = (T_rear - T_front) / 2`` [N m], with its sign (positive: the rear
+  shaft carries more).  A locked centre with ``T_front = 50`` and ``T_rear = 298`` N m has
+  ``T_bias = 124`` N m: an open (free) centre differential would split the sum 348 N m as
+  174/174, so 124 N m are held in the shafts by the lock, whether or not either shaft torque
+  changes sign.  ``bias_torque_Nm`` is the sample of largest ``|T_bias|``, with its sign.
+* circulating power [W]: power that flows back into the driveline through one axle and out
+  through the other.  With the axle powers ``P_axle = sum M_i w_i`` over the axle's wheels
+  (drive torque times wheel speed), it is ``min(|P_front|, |P_rear|)`` when they have
+  opposite signs, else 0.  ``max_circulating_power_W`` is its maximum over the run.
+* opposite-sign wind-up torque [N m]: when the two shaft torques have opposite signs, one
+  axle drives the driveline backwards and ``min(|T_front|, |T_rear|)`` circulates; when they
+  have the same sign none does.  ``wind_up_torque_Nm`` is its maximum over the run, and
+  ``torque_reversal_steer_deg`` the smallest mean road-wheel steer angle (magnitude) at which
+  the shaft torques first have opposite signs (a tight turn with a locked centre; NaN when
+  they never do or without a steer channel).
 """
 
 from __future__ import annotations
@@ -19,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from awdcli.metrics.context import MetricContext
-from awdcli.metrics.series import col, has, time
+from awdcli.metrics.series import FRONT, REAR, col, has, time
 
 _DEVICE = re.compile(r"^device_torque_(?P<name>.+)_Nm$")
 
@@ -36,20 +49,52 @@ def hump_mode_value() -> float:
     return float(MODE_HUMP)
 
 
+def _shaft_torques(ch: pd.DataFrame, front: str, rear: str) -> tuple[np.ndarray, np.ndarray]:
+    return col(ch, f"shaft_torque_{front}_Nm"), col(ch, f"shaft_torque_{rear}_Nm")
+
+
 def wind_up_torque(ch: pd.DataFrame, front: str = "front_prop", rear: str = "rear_prop") -> np.ndarray:
-    """Circulating (wind-up) torque [N m] between two shafts at every sample."""
-    tf = col(ch, f"shaft_torque_{front}_Nm")
-    tr = col(ch, f"shaft_torque_{rear}_Nm")
+    """Opposite-sign wind-up torque [N m] between two shafts at every sample (module docstring)."""
+    tf, tr = _shaft_torques(ch, front, rear)
     opposite = np.sign(tf) * np.sign(tr) < 0
     return np.where(opposite, np.minimum(np.abs(tf), np.abs(tr)), 0.0)
+
+
+def bias_torque(ch: pd.DataFrame, front: str = "front_prop", rear: str = "rear_prop") -> np.ndarray:
+    """Bias torque ``(T_rear - T_front) / 2`` [N m] at every sample, with its sign."""
+    tf, tr = _shaft_torques(ch, front, rear)
+    return 0.5 * (tr - tf)
+
+
+def axle_power(ch: pd.DataFrame, axle: str) -> np.ndarray:
+    """Power the driveline delivers to the wheels of ``axle`` ('front'/'rear') [W], ``sum M_i w_i``."""
+    wheels = FRONT if axle == "front" else REAR
+    return sum(col(ch, f"drive_torque_{w}_Nm") * col(ch, f"omega_{w}_radps") for w in wheels)
+
+
+def circulating_power(ch: pd.DataFrame) -> np.ndarray:
+    """Power circulating through the axles [W]: ``min(|P_front|, |P_rear|)`` when of opposite sign."""
+    pf, pr = axle_power(ch, "front"), axle_power(ch, "rear")
+    return np.where(np.sign(pf) * np.sign(pr) < 0, np.minimum(np.abs(pf), np.abs(pr)), 0.0)
+
+
+def torque_reversal_steer(ch: pd.DataFrame) -> float:
+    """Smallest ``|steer|`` [deg] at which the propeller shaft torques first have opposite signs."""
+    if not has(ch, "steer_deg"):
+        return float("nan")
+    hits = np.flatnonzero(wind_up_torque(ch) > 0.0)
+    if hits.size == 0:
+        return float("nan")
+    return float(np.abs(col(ch, "steer_deg"))[hits[0]])
 
 
 def device_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
     """Per device ``{name}``: ``max_device_torque_{name}_Nm`` (largest magnitude),
     ``max_device_core_temp_{name}_C``, ``max_device_housing_temp_{name}_C``,
     ``max_device_pressure_{name}_Pa``, ``hump_onset_time_{name}_s`` (first time the mode
-    channel shows hump mode; NaN if it never humps); and ``wind_up_torque_Nm`` when the
-    propeller shaft torques exist.
+    channel shows hump mode; NaN if it never humps); and, when the propeller shaft torques
+    exist, ``bias_torque_Nm``, ``max_circulating_power_W`` (with the wheel channels),
+    ``wind_up_torque_Nm`` and ``torque_reversal_steer_deg`` (module docstring).
     """
     t = time(ch)
     out: dict[str, float] = {}
@@ -64,5 +109,11 @@ def device_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
             humps = np.nonzero(np.isclose(col(ch, mode_c), hump_mode_value()))[0]
             out[f"hump_onset_time_{name}_s"] = float(t[humps[0]]) if humps.size else float("nan")
     if has(ch, "shaft_torque_front_prop_Nm", "shaft_torque_rear_prop_Nm"):
+        bias = bias_torque(ch)
+        out["bias_torque_Nm"] = float(bias[int(np.argmax(np.abs(bias)))]) if len(bias) else float("nan")
         out["wind_up_torque_Nm"] = float(np.max(wind_up_torque(ch)))
+        out["torque_reversal_steer_deg"] = torque_reversal_steer(ch)
+        wheel = [f"{k}_{w}_{u}" for w in FRONT + REAR for k, u in (("drive_torque", "Nm"), ("omega", "radps"))]
+        if has(ch, *wheel):
+            out["max_circulating_power_W"] = float(np.max(circulating_power(ch)))
     return out

@@ -9,6 +9,27 @@ Neutral steer line (Wong, 2001): at speed ``V`` a vehicle with wheelbase ``L`` t
 under- nor oversteers needs the Ackermann angle ``delta_0 = L / R = L a_y / V^2`` [rad].
 The understeer gradient is ``K = d(delta - delta_0) / d(a_y / g)`` [deg/g]: positive for
 understeer (handling curve steeper than the neutral line), negative for oversteer.
+
+Quasi-steady samples (:func:`quasi_steady_handling`).  A handling diagram is a steady-state
+figure: a sample belongs to it only while the vehicle is in a quasi-steady turn at the test
+speed.  Each criterion is a parameter with its default (applied where the channels exist):
+
+* speed within ``SPEED_TOLERANCE`` (5 %) of the driver's target (``target_speed_kmh``, else
+  the speed at the start);
+* sideslip rate ``|d beta / dt| < SIDESLIP_RATE_LIMIT_DEGPS`` (2 deg/s), ``beta = atan(v_y / v_x)``;
+* lateral acceleration close to the centripetal one of a steady turn,
+  ``|a_y - r V| < AY_RV_TOLERANCE |a_y| + AY_RV_FLOOR_MPS2`` (10 % + 0.1 m/s^2);
+* every axle's mean slip angle below ``SLIP_ANGLE_LIMIT_DEG`` (10 deg).
+
+The quasi-steady part ends at the first sample where the speed has dropped below the
+tolerance band or an axle's slip angle passes the limit: the onset of sliding, reported with
+its cause (``speed_loss_lateral_acc_mps2``, ``slip_angle_limit_lateral_acc_mps2``: the
+lateral acceleration where each cause first occurs; ``sliding_onset_lateral_acc_mps2`` the
+earlier of the two).  Samples after the onset are never quasi-steady.  The understeer
+gradient is the least-squares slope over the quasi-steady samples with ``a_y`` in the
+declared range ``AY_RANGE_MPS2`` (0.5 to 3 m/s^2); the metric reports the lateral
+acceleration span actually fitted.  ``max_steady_lateral_acc_mps2`` is the largest
+quasi-steady lateral acceleration.
 """
 
 from __future__ import annotations
@@ -20,6 +41,18 @@ from awdcli.metrics.context import MetricContext
 from awdcli.metrics.series import col, first_crossing, has, smooth, time
 
 DEG = 180.0 / np.pi
+
+#: Speed tolerance of a quasi-steady sample, fraction of the target speed [-].
+SPEED_TOLERANCE = 0.05
+#: Largest sideslip rate of a quasi-steady sample [deg/s].
+SIDESLIP_RATE_LIMIT_DEGPS = 2.0
+#: Relative tolerance [-] and floor [m/s^2] of ``|a_y - r V|`` of a quasi-steady sample.
+AY_RV_TOLERANCE = 0.10
+AY_RV_FLOOR_MPS2 = 0.1
+#: Largest axle slip angle of a quasi-steady sample [deg].
+SLIP_ANGLE_LIMIT_DEG = 10.0
+#: Declared lateral-acceleration range of the understeer gradient fit [m/s^2].
+AY_RANGE_MPS2 = (0.5, 3.0)
 
 
 def _turn_sign(steer_deg: np.ndarray) -> float:
@@ -58,38 +91,141 @@ def limit_index(ay_mps2: np.ndarray) -> int:
     return int(np.argmax(a)) if len(a) else 0
 
 
-def understeer_gradient(
-    ch: pd.DataFrame, ctx: MetricContext, ay_min_g: float = 0.05, ay_max_g: float = 0.3
-) -> float:
-    """Understeer gradient [deg/g] by least squares of ``delta - delta_0`` on ``a_y / g``.
+def _target_speed(ch: pd.DataFrame, speed: np.ndarray) -> np.ndarray:
+    n = max(len(speed) // 50, 1)
+    start = float(np.median(speed[:n])) if len(speed) else 0.0
+    if has(ch, "target_speed_kmh"):
+        target = col(ch, "target_speed_kmh") / 3.6
+        return np.where(np.isfinite(target) & (target > 0), target, start)
+    return np.full_like(speed, start)
 
-    Uses the samples with ``ay_min_g <= a_y / g <= ay_max_g`` (the linear range), speed
-    above 1 m/s, before the maximum lateral acceleration (past the limit the vehicle may
-    spin and the lateral acceleration fall back into the range).  NaN without a wheelbase or
-    with fewer than 3 such samples.
+
+def _first(mask: np.ndarray) -> int | None:
+    idx = np.flatnonzero(mask)
+    return int(idx[0]) if idx.size else None
+
+
+def sliding_onset(ch: pd.DataFrame, ctx: MetricContext, speed_tolerance: float = SPEED_TOLERANCE,
+                  slip_angle_limit_deg: float = SLIP_ANGLE_LIMIT_DEG) -> dict[str, int | None]:
+    """First sample of each cause of sliding: ``{'speed_loss': k, 'slip_angle': k}`` (None: never).
+
+    Speed loss: the smoothed speed below ``(1 - speed_tolerance)`` times the target.  Slip
+    angle: an axle's mean slip angle (magnitude, channels ``slip_angle_{w}_deg``) beyond
+    ``slip_angle_limit_deg``.
     """
-    if not ctx.wheelbase_m:
-        return float("nan")
-    hc = handling_curve(ch, ctx)
-    ay_g = hc["ay_mps2"].to_numpy() / ctx.g_mps2
+    t = time(ch)
+    speed = smooth(col(ch, "speed_kmh") / 3.6, t, ctx.smooth_s)
+    out: dict[str, int | None] = {"speed_loss": _first(speed < (1.0 - speed_tolerance) * _target_speed(ch, speed)),
+                                  "slip_angle": None}
+    names = [f"slip_angle_{w}_deg" for w in ("FL", "FR", "RL", "RR")]
+    if has(ch, *names):
+        a = [np.abs(0.5 * (col(ch, names[i]) + col(ch, names[i + 1]))) for i in (0, 2)]
+        out["slip_angle"] = _first(np.maximum(a[0], a[1]) > slip_angle_limit_deg)
+    return out
+
+
+def quasi_steady_handling(
+    ch: pd.DataFrame, ctx: MetricContext, speed_tolerance: float = SPEED_TOLERANCE,
+    sideslip_rate_limit_degps: float = SIDESLIP_RATE_LIMIT_DEGPS, ay_rv_tolerance: float = AY_RV_TOLERANCE,
+    ay_rv_floor_mps2: float = AY_RV_FLOOR_MPS2, slip_angle_limit_deg: float = SLIP_ANGLE_LIMIT_DEG,
+) -> np.ndarray:
+    """Quasi-steady samples of a handling test (module docstring); each criterion is applied
+    where its channels exist, and no sample after the onset of sliding qualifies."""
+    t = time(ch)
+    n = len(t)
+    speed = smooth(col(ch, "speed_kmh") / 3.6, t, ctx.smooth_s)
+    ok = np.abs(speed - _target_speed(ch, speed)) <= speed_tolerance * _target_speed(ch, speed)
+    ok &= speed > 1.0
+    if has(ch, "vx_mps", "vy_mps") and n > 2:
+        beta = np.arctan2(col(ch, "vy_mps"), np.maximum(col(ch, "vx_mps"), 1e-6)) * DEG
+        ok &= np.abs(np.gradient(smooth(beta, t, ctx.smooth_s), t)) < sideslip_rate_limit_degps
+    if has(ch, "yaw_rate_radps"):
+        ay = smooth(col(ch, "ay_mps2"), t, ctx.smooth_s)
+        rv = smooth(col(ch, "yaw_rate_radps"), t, ctx.smooth_s) * speed
+        ok &= np.abs(ay - rv) < ay_rv_tolerance * np.abs(ay) + ay_rv_floor_mps2
+    onset = sliding_onset(ch, ctx, speed_tolerance, slip_angle_limit_deg)
+    ks = [k for k in onset.values() if k is not None]
+    if ks:
+        ok &= np.arange(n) < min(ks)
+    return ok
+
+
+def handling_curve(ch: pd.DataFrame, ctx: MetricContext) -> pd.DataFrame:
+    """Handling diagram data: ``ay_mps2``, ``steer_deg``, ``neutral_steer_deg`` and
+    ``quasi_steady`` (:func:`quasi_steady_handling`), sign-normalised.
+
+    Lateral acceleration is smoothed over ``ctx.smooth_s``; the neutral steer column is NaN
+    without a wheelbase.
+    """
+    t = time(ch)
+    steer = col(ch, "steer_deg")
+    s = _turn_sign(steer)
+    ay = s * smooth(col(ch, "ay_mps2"), t, ctx.smooth_s)
     speed = col(ch, "speed_kmh") / 3.6
-    sel = (ay_g >= ay_min_g) & (ay_g <= ay_max_g) & (speed > 1.0)
-    sel &= np.arange(len(ay_g)) <= limit_index(hc["ay_mps2"].to_numpy())
+    if ctx.wheelbase_m:
+        neutral = neutral_steer_deg(ay, speed, ctx.wheelbase_m)
+    else:
+        neutral = np.full_like(ay, np.nan)
+    return pd.DataFrame({"time_s": t, "ay_mps2": ay, "steer_deg": s * steer,
+                         "neutral_steer_deg": neutral, "quasi_steady": quasi_steady_handling(ch, ctx)})
+
+
+def _gradient_fit(ch: pd.DataFrame, ctx: MetricContext, ay_range_mps2=AY_RANGE_MPS2):
+    """``(slope [deg/g], a_y min, a_y max [m/s^2])`` of the understeer gradient fit; NaN when
+    fewer than 3 quasi-steady samples lie in the range or without a wheelbase."""
+    nan = float("nan")
+    if not ctx.wheelbase_m:
+        return nan, nan, nan
+    hc = handling_curve(ch, ctx)
+    ay = hc["ay_mps2"].to_numpy()
+    sel = (ay >= ay_range_mps2[0]) & (ay <= ay_range_mps2[1]) & hc["quasi_steady"].to_numpy()
+    sel &= np.arange(len(ay)) <= limit_index(ay)  # past the limit the vehicle may spin back into the range
     sel &= np.isfinite(hc["neutral_steer_deg"].to_numpy())
     if sel.sum() < 3:
-        return float("nan")
+        return nan, nan, nan
     y = hc["steer_deg"].to_numpy()[sel] - hc["neutral_steer_deg"].to_numpy()[sel]
-    slope, _ = np.polyfit(ay_g[sel], y, 1)
-    return float(slope)
+    slope, _ = np.polyfit(ay[sel] / ctx.g_mps2, y, 1)
+    return float(slope), float(np.min(ay[sel])), float(np.max(ay[sel]))
+
+
+def understeer_gradient(ch: pd.DataFrame, ctx: MetricContext, ay_range_mps2=AY_RANGE_MPS2) -> float:
+    """Understeer gradient [deg/g] by least squares of ``delta - delta_0`` on ``a_y / g``.
+
+    Uses the quasi-steady samples (:func:`quasi_steady_handling`) with ``a_y`` in
+    ``ay_range_mps2`` [m/s^2] (default 0.5 to 3), before the maximum lateral acceleration.
+    NaN without a wheelbase or with fewer than 3 such samples.
+    """
+    return _gradient_fit(ch, ctx, ay_range_mps2)[0]
 
 
 def ramp_steer_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
-    """``understeer_gradient_deg_per_g`` and ``max_lateral_acceleration_mps2`` (smoothed)."""
+    """Handling criteria of a ramp steer (module docstring).
+
+    ``understeer_gradient_deg_per_g`` with the span of lateral acceleration it was fitted over
+    (``understeer_fit_min_lateral_acc_mps2``, ``understeer_fit_max_lateral_acc_mps2``),
+    ``max_steady_lateral_acc_mps2`` (largest quasi-steady lateral acceleration),
+    ``sliding_onset_lateral_acc_mps2``, ``speed_loss_lateral_acc_mps2`` and
+    ``slip_angle_limit_lateral_acc_mps2`` (lateral acceleration at the onset of sliding and at
+    the first occurrence of each cause; NaN when it does not occur), and
+    ``max_lateral_acceleration_mps2`` (largest smoothed lateral acceleration, steady or not).
+    """
     t = time(ch)
     s = _turn_sign(col(ch, "steer_deg"))
     ay = s * smooth(col(ch, "ay_mps2"), t, ctx.smooth_s)
+    k, lo, hi = _gradient_fit(ch, ctx)
+    steady = quasi_steady_handling(ch, ctx)
+    onset = sliding_onset(ch, ctx)
+    nan = float("nan")
+    at = {c: (float(ay[i]) if i is not None else nan) for c, i in onset.items()}
+    first = [i for i in onset.values() if i is not None]
     return {
-        "understeer_gradient_deg_per_g": understeer_gradient(ch, ctx),
+        "understeer_gradient_deg_per_g": k,
+        "understeer_fit_min_lateral_acc_mps2": lo,
+        "understeer_fit_max_lateral_acc_mps2": hi,
+        "max_steady_lateral_acc_mps2": float(np.max(ay[steady])) if steady.any() else nan,
+        "sliding_onset_lateral_acc_mps2": float(ay[min(first)]) if first else nan,
+        "speed_loss_lateral_acc_mps2": at["speed_loss"],
+        "slip_angle_limit_lateral_acc_mps2": at["slip_angle"],
         "max_lateral_acceleration_mps2": float(np.max(ay)),
     }
 

@@ -42,15 +42,17 @@ GROUPS: dict[str, MetricGroup] = {
         MetricGroup(
             "traction", traction.traction_metrics,
             (r"max_drawbar_pull_N", r"slip_at_max_drawbar_pull", r"slip_(front|rear)_at_max_drawbar_pull",
-             r"speed_at_max_drawbar_pull_kmh", r"max_drawbar_power_W",
+             r"speed_at_max_drawbar_pull_kmh", r"inertia_ratio_at_max_drawbar_pull", r"peak_towing_force_N",
+             r"max_drawbar_power_W",
              r"max_net_tractive_force_(front|rear|FL|FR|RL|RR)_N", r"slip_(FL|FR|RL|RR)_at_max_net_tractive_force"),
-            "drawbar pull (eq. 6.28), slip at its maximum, drawbar power, axle and wheel forces",
+            "quasi-steady drawbar pull (eq. 6.28), slip at its maximum, drawbar power, axle and wheel forces",
         ),
         MetricGroup(
             "efficiency", traction.efficiency_metrics,
             (r"max_tractive_efficiency", r"transmission_efficiency", r"slip_efficiency",
-             r"motion_efficiency", r"drawbar_pull_at_max_tractive_efficiency_N"),
-            "tractive efficiency and its factors (eq. 6.29-6.32)",
+             r"motion_efficiency", r"drawbar_pull_at_max_tractive_efficiency_N",
+             rf"(transmission|slip|motion|tractive)_efficiency_at_{_NUM}kN"),
+            "tractive efficiency and its factors (eq. 6.29-6.32) at its maximum and at pull levels",
         ),
         MetricGroup(
             "acceleration", acceleration.acceleration_metrics,
@@ -60,8 +62,11 @@ GROUPS: dict[str, MetricGroup] = {
         ),
         MetricGroup(
             "handling", handling.ramp_steer_metrics,
-            (r"understeer_gradient_deg_per_g", r"max_lateral_acceleration_mps2"),
-            "understeer gradient against the neutral steer line, maximum lateral acceleration",
+            (r"understeer_gradient_deg_per_g", r"understeer_fit_(min|max)_lateral_acc_mps2",
+             r"max_steady_lateral_acc_mps2", r"(sliding_onset|speed_loss|slip_angle_limit)_lateral_acc_mps2",
+             r"max_lateral_acceleration_mps2"),
+            "quasi-steady understeer gradient and lateral limit, onset of sliding and its cause, "
+            "maximum lateral acceleration",
         ),
         MetricGroup(
             "steady_state", handling.steady_state_metrics,
@@ -83,8 +88,9 @@ GROUPS: dict[str, MetricGroup] = {
         MetricGroup(
             "devices", devices.device_metrics,
             (r"max_device_torque_.+_Nm", r"max_device_(core_temp|housing_temp)_.+_C",
-             r"max_device_pressure_.+_Pa", r"hump_onset_time_.+_s", r"wind_up_torque_Nm"),
-            "device torque, temperatures, pressure, hump onset; driveline wind-up torque",
+             r"max_device_pressure_.+_Pa", r"hump_onset_time_.+_s", r"wind_up_torque_Nm",
+             r"bias_torque_Nm", r"max_circulating_power_W", r"torque_reversal_steer_deg"),
+            "device torque, temperatures, pressure, hump onset; bias torque, circulating power, wind-up",
         ),
     )
 }
@@ -157,6 +163,15 @@ def _speeds_from(singles: Iterable[str]) -> list[float]:
     return out
 
 
+def _pull_levels_from(singles: Iterable[str]) -> list[float]:
+    out = []
+    for m in singles:
+        mt = re.fullmatch(rf"(?:transmission|slip|motion|tractive)_efficiency_at_({_NUM})kN", m)
+        if mt:
+            out.append(1000.0 * float(mt.group(1)))
+    return out
+
+
 def compute_metrics(ch: pd.DataFrame, ctx: MetricContext, request: MetricRequest
                     ) -> tuple[dict[str, float], list[str]]:
     """Evaluate ``request`` on the time history ``ch``.
@@ -167,6 +182,9 @@ def compute_metrics(ch: pd.DataFrame, ctx: MetricContext, request: MetricRequest
     extra = [v for v in _speeds_from(request.singles) if v not in ctx.speeds_kmh]
     if extra:
         ctx = replace(ctx, speeds_kmh=tuple(ctx.speeds_kmh) + tuple(extra))
+    levels = [v for v in _pull_levels_from(request.singles) if v not in ctx.pull_levels_N]
+    if levels:
+        ctx = replace(ctx, pull_levels_N=tuple(ctx.pull_levels_N) + tuple(dict.fromkeys(levels)))
     values: dict[str, float] = {}
     notes: list[str] = []
     for name in request.needed_groups():

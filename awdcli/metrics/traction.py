@@ -22,6 +22,19 @@ With ``V = r_i w_i (1 - i_i)`` for every wheel the product of the three factors 
 The vehicle slip of a drawbar pull curve is the power-weighted wheel slip
 ``sum M_i w_i i_i / sum M_i w_i`` (= ``1 - eta_s``): equal to the common slip when all wheels
 slip alike (locked centre differential) and to the driven axle's slip for FWD/RWD.
+
+Quasi-steady samples (:func:`quasi_steady`): a drawbar pull is a steady-state figure, so the
+curves and the maxima are read only where the vehicle's inertia force is small against the
+pull, ``|m a_x| < QUASI_STEADY_TOLERANCE |F_d|`` (2 %), with the load applied (towing force
+> 0, the test phase after the settle time) and the vehicle moving faster than
+``MIN_SPEED_MPS``.  Elsewhere the towing force differs from the pull by ``m a_x`` (a vehicle
+that decelerates is pulled back by more than its tyres deliver), which is not a point of the
+pull-slip characteristic.
+
+The efficiencies are curves along the drawbar pull (:func:`efficiency_curve`); they are
+reported at named points: the maximum tractive efficiency (``max_tractive_efficiency`` and
+the three factors there) and declared pull levels (``{name}_at_{x}kN``, the first
+quasi-steady crossing of ``x`` kN while the load grows; levels ``ctx.pull_levels_N``).
 """
 
 from __future__ import annotations
@@ -34,6 +47,12 @@ from awdcli.metrics.series import FRONT, REAR, WHEELS, col, has, smooth, time
 
 #: Samples below this forward speed [m/s] are ignored by the quasi-steady traction criteria.
 MIN_SPEED_MPS = 0.5
+#: Largest inertia force ``|m a_x|`` of a quasi-steady sample, as a fraction of the pull [-].
+QUASI_STEADY_TOLERANCE = 0.02
+#: Names of the efficiencies (eq. 6.29-6.32).
+EFFICIENCIES = ("transmission_efficiency", "slip_efficiency", "motion_efficiency", "tractive_efficiency")
+#: Bin width of the tabulated efficiency curve [N].
+CURVE_STEP_N = 250.0
 
 
 def resisting_force(ch: pd.DataFrame, ctx: MetricContext) -> np.ndarray:
@@ -54,6 +73,44 @@ def drawbar_pull(ch: pd.DataFrame, ctx: MetricContext) -> np.ndarray:
 def drawbar_power(ch: pd.DataFrame, ctx: MetricContext) -> np.ndarray:
     """Drawbar power ``F_d V`` [W]."""
     return drawbar_pull(ch, ctx) * col(ch, "vx_mps")
+
+
+def inertia_force(ch: pd.DataFrame, ctx: MetricContext) -> np.ndarray:
+    """Inertia force of the vehicle ``m a_x`` [N], ``a_x`` smoothed over ``ctx.smooth_s``.
+
+    With the gross mass from the context; without it, the difference between the drawbar
+    pull and the towing force (the same force by the vehicle's longitudinal balance); zero
+    when the time history holds neither ``ax_mps2`` nor ``towing_force_N`` (no information:
+    every sample counts as quasi-steady).
+    """
+    t = time(ch)
+    if ctx.mass_kg and has(ch, "ax_mps2"):
+        return ctx.mass_kg * smooth(col(ch, "ax_mps2"), t, ctx.smooth_s)
+    if has(ch, "towing_force_N"):
+        return smooth(drawbar_pull(ch, ctx) - col(ch, "towing_force_N"), t, ctx.smooth_s)
+    return np.zeros(len(t))
+
+
+def loaded_phase(ch: pd.DataFrame) -> np.ndarray:
+    """Samples of the test phase (the load applied): the towing force is applied (all samples without the channel)."""
+    if has(ch, "towing_force_N"):
+        return col(ch, "towing_force_N") > 0.0
+    return np.ones(len(ch), dtype=bool)
+
+
+def quasi_steady(ch: pd.DataFrame, ctx: MetricContext, tolerance: float = QUASI_STEADY_TOLERANCE
+                 ) -> np.ndarray:
+    """Quasi-steady samples of a drawbar pull test (module docstring).
+
+    ``|m a_x| < tolerance |F_d|`` (both smoothed over ``ctx.smooth_s``), in the
+    test phase (:func:`loaded_phase`), at a forward speed above ``MIN_SPEED_MPS``.
+    """
+    t = time(ch)
+    fd = smooth(drawbar_pull(ch, ctx), t, ctx.smooth_s)
+    ma = inertia_force(ch, ctx)
+    with np.errstate(invalid="ignore"):
+        ok = np.abs(ma) < tolerance * np.abs(fd)
+    return ok & loaded_phase(ch) & (col(ch, "vx_mps") > MIN_SPEED_MPS)
 
 
 def wheel_power(ch: pd.DataFrame) -> np.ndarray:
@@ -157,18 +214,22 @@ def _argmax_valid(values: np.ndarray, valid: np.ndarray) -> int | None:
 def traction_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
     """Drawbar pull criteria of a drawbar pull (or any straight-line) time history.
 
-    Returns ``max_drawbar_pull_N``, ``slip_at_max_drawbar_pull`` (power-weighted vehicle
-    slip), ``slip_front_at_max_drawbar_pull``, ``slip_rear_at_max_drawbar_pull``,
-    ``speed_at_max_drawbar_pull_kmh``, ``max_drawbar_power_W``,
-    ``max_net_tractive_force_front_N``, ``max_net_tractive_force_rear_N`` and, per wheel
-    ``{w}``, ``max_net_tractive_force_{w}_N`` and ``slip_{w}_at_max_net_tractive_force``.  Curves are
-    smoothed over ``ctx.smooth_s`` first; samples below 0.5 m/s are ignored.
+    Returns ``max_drawbar_pull_N`` (the largest quasi-steady drawbar pull, :func:`quasi_steady`),
+    ``slip_at_max_drawbar_pull`` (power-weighted vehicle slip), ``slip_front_at_max_drawbar_pull``,
+    ``slip_rear_at_max_drawbar_pull``, ``speed_at_max_drawbar_pull_kmh``,
+    ``inertia_ratio_at_max_drawbar_pull`` (``|m a_x| / F_d`` there, below the 2 % tolerance),
+    ``peak_towing_force_N`` (the largest towing force of the run, quasi-steady or not),
+    ``max_drawbar_power_W``, ``max_net_tractive_force_front_N``,
+    ``max_net_tractive_force_rear_N`` and, per wheel ``{w}``, ``max_net_tractive_force_{w}_N``
+    and ``slip_{w}_at_max_net_tractive_force`` (all maxima over the quasi-steady samples).
+    Curves are smoothed over ``ctx.smooth_s`` first.  A time history without a towing force
+    channel or a quasi-steady sample gives NaN.
     """
     t = time(ch)
     vx = col(ch, "vx_mps")
     fd = smooth(drawbar_pull(ch, ctx), t, ctx.smooth_s)
     slip = smooth(vehicle_slip(ch), t, ctx.smooth_s)
-    moving = vx > MIN_SPEED_MPS
+    steady = quasi_steady(ch, ctx)
     nan = float("nan")
     out = {
         "max_drawbar_pull_N": nan,
@@ -176,11 +237,13 @@ def traction_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
         "slip_front_at_max_drawbar_pull": nan,
         "slip_rear_at_max_drawbar_pull": nan,
         "speed_at_max_drawbar_pull_kmh": nan,
+        "inertia_ratio_at_max_drawbar_pull": nan,
+        "peak_towing_force_N": float(np.max(col(ch, "towing_force_N"))) if has(ch, "towing_force_N") else nan,
         "max_drawbar_power_W": nan,
         "max_net_tractive_force_front_N": nan,
         "max_net_tractive_force_rear_N": nan,
     }
-    k = _argmax_valid(fd, moving)
+    k = _argmax_valid(fd, steady)
     if k is None:
         return out
     out["max_drawbar_pull_N"] = float(fd[k])
@@ -188,43 +251,112 @@ def traction_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
     out["slip_front_at_max_drawbar_pull"] = float(smooth(axle_slip(ch, "front"), t, ctx.smooth_s)[k])
     out["slip_rear_at_max_drawbar_pull"] = float(smooth(axle_slip(ch, "rear"), t, ctx.smooth_s)[k])
     out["speed_at_max_drawbar_pull_kmh"] = float(vx[k] * 3.6)
+    out["inertia_ratio_at_max_drawbar_pull"] = float(abs(inertia_force(ch, ctx)[k]) / abs(fd[k]))
     power = smooth(drawbar_power(ch, ctx), t, ctx.smooth_s)
-    out["max_drawbar_power_W"] = float(np.max(np.where(moving, power, -np.inf)))
+    out["max_drawbar_power_W"] = float(np.max(np.where(steady, power, -np.inf)))
     for axle in ("front", "rear"):
         f = smooth(axle_force(ch, axle), t, ctx.smooth_s)
-        out[f"max_net_tractive_force_{axle}_N"] = float(np.max(np.where(moving, f, -np.inf)))
+        out[f"max_net_tractive_force_{axle}_N"] = float(np.max(np.where(steady, f, -np.inf)))
     for w in WHEELS:
         f = smooth(col(ch, f"Fx_{w}_N"), t, ctx.smooth_s)
-        kw = _argmax_valid(f, moving)
+        kw = _argmax_valid(f, steady)
         out[f"max_net_tractive_force_{w}_N"] = float(f[kw])
         out[f"slip_{w}_at_max_net_tractive_force"] = float(smooth(col(ch, f"slip_{w}"), t, ctx.smooth_s)[kw])
     return out
 
 
-def efficiency_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
-    """Maximum tractive efficiency and its factors at that point (eq. 6.29-6.32).
+def _smoothed_efficiencies(ch: pd.DataFrame, ctx: MetricContext) -> tuple[dict, np.ndarray, np.ndarray]:
+    """Smoothed efficiencies, drawbar pull and the samples where they are read.
 
-    Returns ``max_tractive_efficiency``, ``transmission_efficiency``, ``slip_efficiency``,
-    ``motion_efficiency`` (all at the sample of maximum smoothed tractive efficiency) and
-    ``drawbar_pull_at_max_tractive_efficiency_N``; NaN when the drawbar pull never becomes
-    positive.
+    The factors are smoothed over ``ctx.smooth_s`` and the tractive efficiency is their
+    product (eq. 6.29); the samples are the valid (:func:`efficiencies`), quasi-steady ones.
     """
     eff = efficiencies(ch, ctx)
     t = eff["time_s"].to_numpy()
-    valid = eff["valid"].to_numpy()
-    names = ("transmission_efficiency", "slip_efficiency", "motion_efficiency")
-    sm = {n: smooth(eff[n].to_numpy(), t, ctx.smooth_s) for n in names}
-    eta_t = sm[names[0]] * sm[names[1]] * sm[names[2]]  # eq. 6.29
+    sm = {n: smooth(eff[n].to_numpy(), t, ctx.smooth_s) for n in EFFICIENCIES[:3]}
+    sm["tractive_efficiency"] = sm[EFFICIENCIES[0]] * sm[EFFICIENCIES[1]] * sm[EFFICIENCIES[2]]  # eq. 6.29
     fd = smooth(eff["drawbar_pull_N"].to_numpy(), t, ctx.smooth_s)
+    use = eff["valid"].to_numpy() & quasi_steady(ch, ctx)
+    for n in EFFICIENCIES:
+        use &= np.isfinite(sm[n])
+    return sm, fd, use
+
+
+def efficiency_at_pull(fd: np.ndarray, values: np.ndarray, use: np.ndarray, level_N: float) -> float:
+    """``values`` where the drawbar pull first reaches ``level_N`` [N] on the samples ``use``.
+
+    Linear interpolation between the two quasi-steady samples around the first crossing
+    (while the load grows); NaN when the pull never reaches the level there.
+    """
+    idx = np.flatnonzero(use)
+    if idx.size == 0:
+        return float("nan")
+    f = fd[idx]
+    hit = np.flatnonzero(f >= level_N)
+    if hit.size == 0:
+        return float("nan")
+    j = int(hit[0])
+    if j == 0 or f[j] == f[j - 1]:
+        return float(values[idx[j]])
+    a, b = idx[j - 1], idx[j]
+    w = (level_N - fd[a]) / (fd[b] - fd[a])
+    return float(values[a] + w * (values[b] - values[a]))
+
+
+def pull_level_name(name: str, level_N: float) -> str:
+    """Metric name of ``name`` at a pull level: ``('motion_efficiency', 6000) -> 'motion_efficiency_at_6kN'``."""
+    return f"{name}_at_{level_N / 1000.0:g}kN"
+
+
+def efficiency_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
+    """Tractive efficiency and its factors at named points (eq. 6.29-6.32).
+
+    Returns ``max_tractive_efficiency``, ``transmission_efficiency``, ``slip_efficiency``,
+    ``motion_efficiency`` (all at the quasi-steady sample of maximum smoothed tractive
+    efficiency, the point the thesis comparison uses), ``drawbar_pull_at_max_tractive_efficiency_N``
+    and, for every level ``x`` of ``ctx.pull_levels_N``, ``{name}_at_{x}kN`` for the four
+    efficiencies (:func:`efficiency_at_pull`).  NaN where the drawbar pull never becomes
+    positive or never reaches the level.
+    """
+    sm, fd, use = _smoothed_efficiencies(ch, ctx)
+    names = EFFICIENCIES[:3]
     nan = float("nan")
-    k = _argmax_valid(eta_t, valid & (fd > 0))  # a vehicle that pulls nothing has no efficiency
-    if k is None:
-        return {"max_tractive_efficiency": nan, **{n: nan for n in names},
-                "drawbar_pull_at_max_tractive_efficiency_N": nan}
-    out = {"max_tractive_efficiency": float(eta_t[k])}
-    out.update({n: float(sm[n][k]) for n in names})
-    out["drawbar_pull_at_max_tractive_efficiency_N"] = float(fd[k])
+    out = {"max_tractive_efficiency": nan, **{n: nan for n in names},
+           "drawbar_pull_at_max_tractive_efficiency_N": nan}
+    k = _argmax_valid(sm["tractive_efficiency"], use & (fd > 0))  # a vehicle that pulls nothing has no efficiency
+    if k is not None:
+        out["max_tractive_efficiency"] = float(sm["tractive_efficiency"][k])
+        out.update({n: float(sm[n][k]) for n in names})
+        out["drawbar_pull_at_max_tractive_efficiency_N"] = float(fd[k])
+    for level in ctx.pull_levels_N:
+        for n in EFFICIENCIES:
+            out[pull_level_name(n, float(level))] = efficiency_at_pull(fd, sm[n], use, float(level))
     return out
+
+
+def efficiency_curve(ch: pd.DataFrame, ctx: MetricContext, step_N: float = CURVE_STEP_N) -> pd.DataFrame:
+    """The efficiencies as curves against the drawbar pull (the table of fig. 6.10/6.11).
+
+    One row per ``step_N`` bin of the quasi-steady drawbar pull while the load grows (the test
+    up to the first sample of maximum quasi-steady pull; a hold is not part of the curve):
+    ``drawbar_pull_N`` (bin centre), the mean ``slip`` and the mean of each efficiency over
+    the bin, and ``samples``.  Empty when no sample is quasi-steady.
+    """
+    sm, fd, use = _smoothed_efficiencies(ch, ctx)
+    t = time(ch)
+    slip = smooth(vehicle_slip(ch), t, ctx.smooth_s)
+    cols = ["drawbar_pull_N", "slip", *EFFICIENCIES, "samples"]
+    k = _argmax_valid(fd, use)
+    if k is None:
+        return pd.DataFrame(columns=cols)
+    sel = use & (np.arange(len(fd)) <= k)
+    df = pd.DataFrame({"bin": np.floor(fd[sel] / step_N), "slip": slip[sel],
+                       **{n: sm[n][sel] for n in EFFICIENCIES}})
+    g = df.groupby("bin", sort=True)
+    out = g.mean()
+    out["samples"] = g.size()
+    out.insert(0, "drawbar_pull_N", (out.index.to_numpy() + 0.5) * step_N)
+    return out.reset_index(drop=True)[cols]
 
 
 def traction_curves(ch: pd.DataFrame, ctx: MetricContext) -> pd.DataFrame:
@@ -232,7 +364,8 @@ def traction_curves(ch: pd.DataFrame, ctx: MetricContext) -> pd.DataFrame:
 
     Columns: ``time_s``, ``drawbar_pull_N``, ``slip`` (vehicle), ``slip_front``,
     ``slip_rear``, ``force_front_N``, ``force_rear_N``, ``slip_{w}``, ``Fx_{w}_N`` for each
-    wheel, and the efficiencies; rows below 0.5 m/s dropped; smoothed over ``ctx.smooth_s``.
+    wheel, the efficiencies and ``quasi_steady`` (:func:`quasi_steady`); only the test phase
+    (:func:`loaded_phase`) at forward speeds above 0.5 m/s; smoothed over ``ctx.smooth_s``.
     """
     t = time(ch)
     eff = efficiencies(ch, ctx)
@@ -248,11 +381,12 @@ def traction_curves(ch: pd.DataFrame, ctx: MetricContext) -> pd.DataFrame:
     for w in WHEELS:
         data[f"slip_{w}"] = col(ch, f"slip_{w}")
         data[f"Fx_{w}_N"] = col(ch, f"Fx_{w}_N")
-    for n in ("transmission_efficiency", "slip_efficiency", "motion_efficiency",
-              "tractive_efficiency"):
+    for n in EFFICIENCIES:
         data[n] = eff[n].to_numpy()
     out = pd.DataFrame(data)
     for c in out.columns:
         if c != "time_s":
             out[c] = smooth(out[c].to_numpy(), t, ctx.smooth_s)
-    return out[col(ch, "vx_mps") > MIN_SPEED_MPS].reset_index(drop=True)
+    out["quasi_steady"] = quasi_steady(ch, ctx)
+    keep = (col(ch, "vx_mps") > MIN_SPEED_MPS) & loaded_phase(ch)
+    return out[keep].reset_index(drop=True)

@@ -8,13 +8,15 @@ right-hand side and :func:`driver_update` between integration steps (or at event
   ``XD_INTEGRAL`` the PID integral of the speed error [m] and ``XD_FILTER`` the first-order
   filtered measured speed [m/s] from which the derivative term is taken (derivative on the
   measurement, no set-point kick).
-* Discrete driver states (``N_DRIVER_DISC``, changed only by :func:`driver_update`):
+* Discrete driver states (``N_DRIVER_DISC``, changed only by :func:`driver_update` and
+  :func:`load_update`):
   ``DD_GEAR`` the engaged gear (0 neutral, 1..5), ``DD_PHASE`` the shift phase
   (``PHASE_DRIVE``, ``PHASE_SHIFT`` clutch disengaged and throttle released while the gear is
   changed, ``PHASE_ENGAGE`` clutch re-engaged along a ramp), ``DD_PHASE_T0`` the start of the
   current phase [s], ``DD_NEXT_GEAR`` the gear being selected, ``DD_THROTTLE_T0`` the start of
   the last throttle re-application ramp [s], ``DD_ENGAGE_LEN`` the length of the current
-  clutch engagement ramp [s] (the launch from rest may be slower than a shift).
+  clutch engagement ramp [s] (the launch from rest may be slower than a shift), and the
+  load vehicle's hold states (below).
 
 Thesis 4.2.8 / 4.4.1: at full throttle the gearbox is shifted up when the engine reaches its
 maximum (governed) speed; during the shift the throttle is released and the clutch is
@@ -27,6 +29,19 @@ Speed control modes (``speed_mode``): ``SPEED_OPEN`` throttle from its table;
 circumferential speed of the driven wheels (``omega * r``), used by the drawbar-pull test so
 that the vehicle slows down as the towing force grows and the wheels approach full slip.
 A negative controller output is applied as brake when ``brake_control`` is set.
+
+Load vehicle (``load_vehicle``, the drawbar-pull test of 6.2.1, fig. 6.8): the ``tow`` table
+is then the braking capacity of a load vehicle behind the test vehicle, not a force.  A
+brake can hold the test vehicle back but never drag it backwards: the towing force is the
+capacity while the test vehicle moves at or above ``crawl_speed_mps`` and falls linearly to
+zero at standstill below it (a regularised Coulomb brake),
+``F_tow = C(t) clip(V / V_crawl, 0, 1)``.  When the driven wheels reach full slip the
+programme either ends or, with ``hold_s > 0``, holds the load for ``hold_s``
+(:func:`load_update`): at the capacity reached at full slip (``hold_fraction <= 0``; the
+vehicle stays at full slip, pulled down to the crawl) or at ``hold_fraction`` times the
+drawbar pull at full slip (read as the maximum of the pull-slip curve).  The discrete states
+``DD_LOAD_PHASE`` (``LOAD_RAMP``/``LOAD_HOLD``), ``DD_HOLD_T0`` [s] and ``DD_HOLD_F`` [N]
+carry the hold.
 
 Clutch modulation (``anti_stall``): like a driver who slips the clutch rather than stall the
 engine, the clutch command is limited to ``(w_e - w_stall) / (w_bite - w_stall)`` (clipped to
@@ -64,7 +79,18 @@ DD_PHASE_T0 = 2
 DD_NEXT_GEAR = 3
 DD_THROTTLE_T0 = 4
 DD_ENGAGE_LEN = 5
-N_DRIVER_DISC = 6
+DD_LOAD_PHASE = 6
+DD_HOLD_T0 = 7
+DD_HOLD_F = 8
+N_DRIVER_DISC = 9
+
+LOAD_RAMP = 0
+LOAD_HOLD = 1
+
+#: Results of :func:`load_update`.
+LOAD_RUN = 0
+LOAD_HOLD_STARTED = 1
+LOAD_DONE = 2
 
 CMD_THROTTLE = 0
 CMD_BRAKE = 1
@@ -90,7 +116,8 @@ class DriverParams(NamedTuple):
     Tables are pairs of break-point arrays: times [s] and values.  ``steer`` values are the
     mean road-wheel angle [rad], ``tow`` the towing force at the hitch [N] (positive pulls
     backwards), ``throttle``/``brake``/``clutch`` fractions 0..1 (clutch 1 = engaged),
-    ``gear`` gear numbers (held), ``speed`` the target speed [m/s].
+    ``gear`` gear numbers (held), ``speed`` the target speed [m/s].  With ``load_vehicle``
+    the ``tow`` table is the load vehicle's braking capacity [N] (module docstring).
     """
 
     steer_t: np.ndarray
@@ -123,6 +150,10 @@ class DriverParams(NamedTuple):
     anti_stall: bool  # the driver slips the clutch rather than stall the engine
     stall_speed_radps: float  # clutch fully open at or below this engine speed [rad/s]
     bite_speed_radps: float  # clutch command no longer limited above this engine speed [rad/s]
+    load_vehicle: bool = False  # the tow table is a load vehicle's braking capacity
+    crawl_speed_mps: float = 0.1  # the load's brake force fades to zero below this speed [m/s]
+    hold_s: float = 0.0  # hold the load this long at full slip (0: the test ends there) [s]
+    hold_fraction: float = 0.0  # held load / drawbar pull at full slip (<= 0: hold the capacity) [-]
 
 
 @numba.njit(cache=True)
@@ -213,9 +244,71 @@ def driver_commands(t, xd, dd, v_vehicle, v_wheel, engine_speed_radps, p, cmd, d
     cmd[CMD_CLUTCH] = _clip(clutch, 0.0, 1.0)
     cmd[CMD_GEAR] = gear
     cmd[CMD_STEER] = table_linear(t, p.steer_t, p.steer_v)
-    cmd[CMD_TOW] = table_linear(t, p.tow_t, p.tow_v)
+    cmd[CMD_TOW] = towing_force(t, dd, v_vehicle, p)
     cmd[CMD_TARGET_SPEED] = target
     cmd[CMD_SPEED_MEAS] = v_meas
+
+
+@numba.njit(cache=True)
+def load_capacity(t, dd, p):
+    """Towing force table value, or the load vehicle's braking capacity [N] at time ``t``."""
+    if p.load_vehicle and int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+        return dd[DD_HOLD_F]
+    return table_linear(t, p.tow_t, p.tow_v)
+
+
+@numba.njit(cache=True)
+def towing_force(t, dd, v_vehicle, p):
+    """Towing force at the hitch [N] (positive pulls backwards).
+
+    Without a load vehicle the ``tow`` table; with one the braking capacity limited to what
+    holds the vehicle at a crawl, ``C(t) clip(V / V_crawl, 0, 1)`` (module docstring): never
+    negative, and zero at standstill, so the load cannot drive the vehicle backwards.
+    """
+    cap = load_capacity(t, dd, p)
+    if not p.load_vehicle:
+        return cap
+    return max(cap, 0.0) * _clip(v_vehicle / p.crawl_speed_mps, 0.0, 1.0)
+
+
+@numba.njit(cache=True)
+def load_update(t, dd, full_slip, pull_N, p):
+    """Advance the load vehicle's programme at time ``t`` (called between steps).
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    dd : ndarray (N_DRIVER_DISC,)
+        Discrete driver states (the hold states are changed in place).
+    full_slip : bool
+        The manoeuvre's stop condition holds (full slip of the driven wheels).
+    pull_N : float
+        Drawbar pull at ``t`` [N] (the held load of ``hold_fraction``).
+    p : DriverParams
+
+    Returns
+    -------
+    int
+        ``LOAD_RUN`` (go on), ``LOAD_HOLD_STARTED`` (the hold began: the towing force may
+        have changed) or ``LOAD_DONE`` (the test is over: full slip without a hold, or the
+        hold has lasted ``hold_s``).
+    """
+    if not p.load_vehicle or p.hold_s <= 0.0:
+        return LOAD_DONE if full_slip else LOAD_RUN
+    if int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+        if t >= dd[DD_HOLD_T0] + p.hold_s - 1e-9:
+            return LOAD_DONE
+        return LOAD_RUN
+    if not full_slip:
+        return LOAD_RUN
+    dd[DD_LOAD_PHASE] = LOAD_HOLD
+    dd[DD_HOLD_T0] = t
+    if p.hold_fraction > 0.0:
+        dd[DD_HOLD_F] = p.hold_fraction * max(pull_N, 0.0)
+    else:
+        dd[DD_HOLD_F] = table_linear(t, p.tow_t, p.tow_v)
+    return LOAD_HOLD_STARTED
 
 
 @numba.njit(cache=True)
@@ -238,13 +331,16 @@ def driver_event(t, dd, engine_speed_radps, p):
 
 @numba.njit(cache=True)
 def driver_next_time(dd, p):
-    """Time [s] at which the current shift phase ends (``inf`` when none runs)."""
+    """Time [s] at which the current shift phase or load hold ends (``inf`` when none runs)."""
     phase = int(dd[DD_PHASE])
+    t_next = np.inf
     if phase == PHASE_SHIFT:
-        return dd[DD_PHASE_T0] + p.shift_time_s
-    if phase == PHASE_ENGAGE:
-        return dd[DD_PHASE_T0] + dd[DD_ENGAGE_LEN]
-    return np.inf
+        t_next = dd[DD_PHASE_T0] + p.shift_time_s
+    elif phase == PHASE_ENGAGE:
+        t_next = dd[DD_PHASE_T0] + dd[DD_ENGAGE_LEN]
+    if p.load_vehicle and int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+        t_next = min(t_next, dd[DD_HOLD_T0] + p.hold_s)
+    return t_next
 
 
 @numba.njit(cache=True)
@@ -327,6 +423,8 @@ def initial_driver_state(
     dd[DD_NEXT_GEAR] = float(gear)
     dd[DD_PHASE_T0] = t0
     dd[DD_ENGAGE_LEN] = launch_engage_s if launch else p.engage_time_s
+    dd[DD_LOAD_PHASE] = LOAD_RAMP
+    dd[DD_HOLD_T0] = NO_RAMP_T0
     if launch:
         dd[DD_PHASE] = PHASE_ENGAGE
         dd[DD_THROTTLE_T0] = t0

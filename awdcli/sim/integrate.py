@@ -49,6 +49,8 @@ def describe_flags(t: float, flags: int, gear: float, locked: float) -> list[dic
         out.append({"time_s": float(t), "kind": "clutch", "detail": "slipping"})
     if flags & M.FLAG_UNIT:
         out.append({"time_s": float(t), "kind": "visco_unit", "detail": "hump mode switched"})
+    if flags & M.FLAG_LOAD:
+        out.append({"time_s": float(t), "kind": "load", "detail": "full slip: load held"})
     if flags & M.FLAG_STOP:
         out.append({"time_s": float(t), "kind": "stop", "detail": "stop condition reached"})
     return out

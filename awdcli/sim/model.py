@@ -105,7 +105,7 @@ STOP_SPEED_SCALE = 1.0
 # event values filled by the right-hand side
 EV_UPSHIFT = 0  # engine speed - up-shift speed [rad/s] (drive phase) else -1
 EV_CLUTCH = 1  # slipping: clutch slip speed [rad/s]; stuck: static margin [N m]
-EV_STOP = 2  # stop condition: min(stop slip - mean driven slip [-], forward speed / 1 m/s) (> 0 while running)
+EV_STOP = 2  # stop condition: min(stop slip - mean driven slip [-], (forward speed - crawl) / 1 m/s) (> 0 while running)
 N_EV = 3
 
 MULTIPASS_RAMP_M = 0.5
@@ -371,9 +371,11 @@ def rhs(t, x, dd, P, dx, ch, ev):
                 sl += tyre_out[i, T.SLIP]
         if nd > 0.0:
             ev[EV_STOP] = P.stop_slip - sl / nd
-        # the towing force has pulled the vehicle to a standstill (one axle spinning at full
-        # slip while the other rolls keeps the mean below stop_slip): the test is over too
-        ev[EV_STOP] = min(ev[EV_STOP], uu / STOP_SPEED_SCALE)
+        # the towing force has pulled the vehicle to a standstill, or a load vehicle has
+        # pulled it down to its crawl (one axle spinning at full slip while the other rolls
+        # keeps the mean below stop_slip): full slip is reached too
+        crawl = P.drv.crawl_speed_mps if P.drv.load_vehicle else 0.0
+        ev[EV_STOP] = min(ev[EV_STOP], (uu - crawl) / STOP_SPEED_SCALE)
 
 
 @numba.njit(cache=True)

@@ -14,7 +14,9 @@ solve_ivp segment (events and time break points).  It applies, in order:
    together);
 4. the hump-mode switch of every visco-lock unit (:func:`awdcli.visco.unit.update_mode`,
    applied after an accepted step, as the unit's documentation asks);
-5. the stop condition of the manoeuvre.
+5. the stop condition of the manoeuvre, through the load vehicle's programme
+   (:func:`awdcli.sim.driver.load_update`): full slip ends the test, or starts a hold of the
+   load that ends the test after ``hold_s``.
 
 The fixed-step integrator detects the slip-speed zero crossing by the sign change over a
 step; the variable-step integrator locates it as an event, so both switch at the same
@@ -29,9 +31,9 @@ import numpy as np
 from awdcli.drivetrain import kernel as dtk
 from awdcli.drivetrain.modes import project_speeds
 from awdcli.drivetrain.topology import N_SHAFTS
-from awdcli.sim.driver import DD_GEAR, driver_update
+from awdcli.sim.driver import DD_GEAR, LOAD_DONE, LOAD_HOLD_STARTED, driver_update, load_update
 from awdcli.sim.tables import table_hold
-from awdcli.sim.channels import CH_CLUTCH_CMD, N_VEHICLE_CH
+from awdcli.sim.channels import CH_CLUTCH_CMD, CH_NTF_FRONT, CH_NTF_REAR, N_VEHICLE_CH
 from awdcli.visco.unit import N_UNIT_STATE
 from awdcli.visco.unit import update_mode as unit_update_mode
 from awdcli.sim.model import (
@@ -55,6 +57,7 @@ FLAG_CLUTCH_LOCK = 4
 FLAG_CLUTCH_SLIP = 8
 FLAG_STOP = 16
 FLAG_UNIT = 32
+FLAG_LOAD = 64
 
 
 @numba.njit(cache=True)
@@ -173,8 +176,13 @@ def update_modes_into(t, x, dd, P, dx, ch, ev):
     if update_unit_modes(x, ch, P.visco, P):
         flags |= FLAG_UNIT
         current = False
-    if dd[DD_STOPPED] < 0.5 and ev[EV_STOP] <= 0.0:
-        dd[DD_STOPPED] = 1.0
-        flags |= FLAG_STOP
-        current = False
+    if dd[DD_STOPPED] < 0.5:
+        act = load_update(t, dd, ev[EV_STOP] <= 0.0, ch[CH_NTF_FRONT] + ch[CH_NTF_REAR], P.drv)
+        if act == LOAD_HOLD_STARTED:
+            flags |= FLAG_LOAD
+            current = False
+        elif act == LOAD_DONE:
+            dd[DD_STOPPED] = 1.0
+            flags |= FLAG_STOP
+            current = False
     return flags, current

@@ -133,9 +133,23 @@ def rating_chart(ratings: pd.DataFrame, metric: str, group_by: Sequence[str], la
     return fig
 
 
+#: Line styles that tell overlaid cases apart where their curves coincide (cycled with the colours).
+LINE_STYLES = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)), (0, (1, 1)))
+
+
+def _plot_steady(ax, x, y, steady, color, ls, label, lw=1.6):
+    """Plot ``y(x)``: the quasi-steady samples in full, the rest faded (same style, thin)."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    steady = np.asarray(steady, dtype=bool)
+    if not steady.all():
+        ax.plot(x, y, color=color, ls=ls, lw=0.8, alpha=0.3)
+    ax.plot(x, np.where(steady, y, np.nan), color=color, ls=ls, lw=lw, label=label)
+
+
 def _curve_figure(kind: str, cases: pd.DataFrame, load, contexts, label_keys, group):
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    fig, ax = plt.subplots(figsize=(10.0, 5.0), layout="constrained")
     plotted = 0
     colours = plt.get_cmap("tab10")
     titles = {
@@ -153,36 +167,38 @@ def _curve_figure(kind: str, cases: pd.DataFrame, load, contexts, label_keys, gr
         ctx = contexts.get(row["case_id"], MetricContext())
         lab = _case_label(row, label_keys)
         c = colours(i % 10)
+        ls = LINE_STYLES[i % len(LINE_STYLES)]
         try:
             if kind == "handling_diagram":
                 hc = handling_curve(ch, ctx)
                 k = limit_index(hc["ay_mps2"].to_numpy()) + 1  # up to the handling limit
-                ax.plot(hc["ay_mps2"][:k], hc["steer_deg"][:k], color=c, label=lab)
+                _plot_steady(ax, hc["ay_mps2"][:k], hc["steer_deg"][:k], hc["quasi_steady"][:k], c, ls, lab)
                 if "speed_kmh" in ch.columns and len(ch):
                     head = ch["speed_kmh"].to_numpy()[: max(len(ch) // 20, 1)]
                     speeds.add(round(float(np.median(head)), 0))  # the speed the test starts at
             else:
                 cur = traction_curves(ch, ctx)
+                qs = cur["quasi_steady"].to_numpy()
                 if kind == "drawbar_pull_slip":
-                    ax.plot(100 * cur["slip"], cur["drawbar_pull_N"], color=c, label=lab)
+                    _plot_steady(ax, 100 * cur["slip"], cur["drawbar_pull_N"], qs, c, ls, lab)
                 elif kind == "force_slip":
-                    ax.plot(100 * cur["slip_front"], cur["force_front_N"], color=c, label=f"{lab}: front axle")
-                    ax.plot(100 * cur["slip_rear"], cur["force_rear_N"], color=c, ls="--", label=f"{lab}: rear axle")
+                    _plot_steady(ax, 100 * cur["slip_front"], cur["force_front_N"], qs, c, "-", f"{lab}: front axle")
+                    _plot_steady(ax, 100 * cur["slip_rear"], cur["force_rear_N"], qs, c, "--", f"{lab}: rear axle")
                     if single:  # fig. 6.9: every wheel too
-                        for w, ls in zip(("FL", "FR", "RL", "RR"), (":", (0, (1, 3)), "-.", (0, (3, 1, 1, 1)))):
-                            ax.plot(100 * cur[f"slip_{w}"], cur[f"Fx_{w}_N"], color="0.4", ls=ls, lw=1,
-                                    label=f"{lab}: wheel {w}")
+                        for w, wls in zip(("FL", "FR", "RL", "RR"), (":", (0, (1, 3)), "-.", (0, (3, 1, 1, 1)))):
+                            _plot_steady(ax, 100 * cur[f"slip_{w}"], cur[f"Fx_{w}_N"], qs, "0.4", wls,
+                                         f"{lab}: wheel {w}", lw=1.0)
                 elif kind == "tractive_efficiency":
-                    ok = np.isfinite(cur["tractive_efficiency"])
-                    ax.plot(cur["drawbar_pull_N"][ok], cur["tractive_efficiency"][ok], color=c,
-                            label=f"{lab}: tractive efficiency" if single else lab)
+                    ok = np.isfinite(cur["tractive_efficiency"]).to_numpy()
+                    fd = cur["drawbar_pull_N"][ok]
+                    _plot_steady(ax, fd, cur["tractive_efficiency"][ok], qs[ok], c, "-" if single else ls,
+                                 f"{lab}: tractive efficiency" if single else lab)
                     if single:  # fig. 6.10/6.11: the three factors and the slip
-                        for n, ls in (("transmission_efficiency", ":"), ("slip_efficiency", "--"),
-                                      ("motion_efficiency", "-.")):
-                            ax.plot(cur["drawbar_pull_N"][ok], cur[n][ok], color="0.35", ls=ls,
-                                    label=f"{lab}: {n.replace('_', ' ')}")
-                        ax.plot(cur["drawbar_pull_N"][ok], cur["slip"][ok], color="tab:red", lw=1,
-                                label=f"{lab}: longitudinal slip [-]")
+                        for n, fls in (("transmission_efficiency", ":"), ("slip_efficiency", "--"),
+                                       ("motion_efficiency", "-.")):
+                            _plot_steady(ax, fd, cur[n][ok], qs[ok], "0.35", fls, f"{lab}: {n.replace('_', ' ')}")
+                        _plot_steady(ax, fd, cur["slip"][ok], qs[ok], "tab:red", "-",
+                                     f"{lab}: longitudinal slip [-]", lw=1.0)
         except MissingChannel:
             continue
         plotted += 1
@@ -206,7 +222,11 @@ def _curve_figure(kind: str, cases: pd.DataFrame, load, contexts, label_keys, gr
     ax.set_title(titles[kind] + (f" ({gt})" if gt else ""))
     ax.grid(alpha=0.3)
     if ax.lines:
-        ax.legend(fontsize=8)
+        # beside the axes, so that no curve is hidden under it
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+        note = ("faded: not quasi-steady" if kind == "handling_diagram"
+                else "faded: not quasi-steady (|m a| > 2 % of the pull)")
+        ax.annotate(note, (1.02, 0.0), xycoords="axes fraction", fontsize=7, color="0.4", va="bottom")
     return fig, plotted
 
 

@@ -58,7 +58,7 @@ class Report:
 def _context(d: dict) -> MetricContext:
     fields = set(MetricContext.__dataclass_fields__)
     kw = {k: v for k, v in (d or {}).items() if k in fields}
-    for k in ("rolling_radius_m", "speeds_kmh"):
+    for k in ("rolling_radius_m", "speeds_kmh", "pull_levels_N"):
         if isinstance(kw.get(k), list):
             kw[k] = tuple(kw[k])
     kw.pop("extra", None)

@@ -73,19 +73,50 @@ class Acceleration(_Base):
 
 
 class DrawbarPull(_SpeedHeld):
-    """Constant speed in the lowest gear while a towing force grows until full slip (6.2.1)."""
+    """Constant wheel speed in the lowest gear behind a load vehicle whose braking capacity
+    grows slowly until full slip, optionally followed by a hold of the load (6.2.1)."""
 
     type: Literal["drawbar_pull"] = "drawbar_pull"
-    duration_s: Positive = 60.0
+    duration_s: Positive = Field(
+        240.0, description="longest simulated time before the hold [s]; the test normally ends at full slip"
+    )
     speed_kmh: Positive = 15.0
     gear: Gear = 1
-    towing_force_rate_N_per_s: Positive = Field(500.0, description="growth rate of the towing force [N/s]")
-    initial_towing_force_N: NonNegative = 0.0
-    settle_time_s: NonNegative = Field(2.0, description="time at constant speed before the force starts [s]")
-    stop_slip: Positive = Field(0.95, le=1.0, description="mean driven-wheel slip that ends the test [-]; the test also ends when the vehicle comes to a standstill")
+    towing_force_rate_N_per_s: Positive = Field(
+        100.0, description="growth rate of the load vehicle's braking capacity [N/s]"
+    )
+    initial_towing_force_N: NonNegative = Field(0.0, description="braking capacity when the ramp starts [N]")
+    settle_time_s: NonNegative = Field(2.0, description="time at constant speed before the load is applied [s]")
+    crawl_speed_kmh: Positive = Field(
+        0.4, description="the load's brake force fades linearly to zero below this vehicle speed [km/h]: "
+        "the load holds the vehicle back to a crawl but never drags it backwards"
+    )
+    stop_slip: Positive = Field(0.95, le=1.0, description="mean driven-wheel slip of full slip [-]; full slip "
+                                "is also reached when the load has pulled the vehicle down to the crawl speed")
+    hold_s: NonNegative = Field(
+        0.0, description="hold the load this long once full slip is reached [s]; 0 ends the test at full slip"
+    )
+    hold_fraction: Optional[Fraction] = Field(
+        None, description="load held during hold_s as a fraction of the drawbar pull at full slip (the maximum) "
+        "[-]; default: the capacity reached at full slip is held, so the vehicle stays at full slip"
+    )
     transfer_range: Literal["high", "low"] = Field(
         "low", description="transfer-box range; the lowest gear is first gear in the low range (6.2.1)"
     )
+
+    @computed_field
+    @property
+    def crawl_speed_mps(self) -> float:
+        """Crawl speed of the load vehicle [m/s]."""
+        return self.crawl_speed_kmh * KMH
+
+    @model_validator(mode="after")
+    def _crawl(self) -> "DrawbarPull":
+        if self.crawl_speed_kmh >= self.speed_kmh:
+            raise ValueError("crawl_speed_kmh must be below speed_kmh")
+        if self.hold_fraction is not None and self.hold_fraction <= 0.0:
+            raise ValueError("hold_fraction must be > 0")
+        return self
 
 
 class StepSteer(_SpeedHeld):

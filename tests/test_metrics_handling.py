@@ -180,11 +180,11 @@ def sliding_history(K_deg_per_g=2.0, v_kmh=40.0, n_lin=1201, n_tail=800):
     ay = np.concatenate([ay1, ay2])
     speed = np.concatenate([np.full(n_lin, v), v2])
     steer = np.concatenate([st1, st2])
-    beta = np.concatenate([np.full(n_lin, -0.5), np.linspace(-0.5, -12.0, n_tail)]) / DEG  # [rad]
+    beta = np.concatenate([np.full(n_lin, -0.5), np.linspace(-0.5, -60.0, n_tail)]) / DEG  # [rad]
     rear = np.concatenate([np.linspace(0.0, 3.0, n_lin), np.linspace(3.0, 40.0, n_tail)])
     front = np.concatenate([np.linspace(0.0, 4.0, n_lin), np.linspace(4.0, 8.0, n_tail)])
     # in the tail part of a_y is the sideslip change, not the steady turn: r V < a_y
-    r = np.concatenate([ay1 / v, 0.7 * ay2 / v2])
+    r = np.concatenate([ay1 / v, 0.5 * ay2 / v2])
     return pd.DataFrame({
         "time_s": t, "steer_deg": steer, "ay_mps2": ay, "speed_kmh": speed * 3.6,
         "target_speed_kmh": np.full(len(t), v_kmh), "yaw_rate_radps": r,

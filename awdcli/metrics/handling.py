@@ -16,10 +16,18 @@ speed.  Each criterion is a parameter with its default (applied where the channe
 
 * speed within ``SPEED_TOLERANCE`` (5 %) of the driver's target (``target_speed_kmh``, else
   the speed at the start);
-* sideslip rate ``|d beta / dt| < SIDESLIP_RATE_LIMIT_DEGPS`` (2 deg/s), ``beta = atan(v_y / v_x)``;
+* sideslip rate ``|d beta / dt| < SIDESLIP_RATE_LIMIT_DEGPS`` (5 deg/s), ``beta = atan(v_y / v_x)``;
 * lateral acceleration close to the centripetal one of a steady turn,
-  ``|a_y - r V| < AY_RV_TOLERANCE |a_y| + AY_RV_FLOOR_MPS2`` (10 % + 0.1 m/s^2);
-* every axle's mean slip angle below ``SLIP_ANGLE_LIMIT_DEG`` (10 deg).
+  ``|a_y - r V| < AY_RV_TOLERANCE |a_y| + AY_RV_FLOOR_MPS2`` (25 % + 0.2 m/s^2);
+* every axle's mean slip angle below ``SLIP_ANGLE_LIMIT_DEG`` (10 deg), the one criterion
+  that ends the quasi-steady part together with the speed loss.
+
+The sideslip-rate and ``a_y - r V`` tolerances are wide because on soft soil the sideslip
+angle of the steady turn itself grows steeply with the lateral acceleration: on clay at
+40 km/h ``beta`` is about -1 deg at 0.5 m/s^2 and -4 deg at 1.6 m/s^2, so a ramp steer of
+0.5 deg/s that follows the steady curve has ``d beta / dt`` of 1-2.5 deg/s and
+``a_y - r V = V d beta / dt`` of 0.2-0.5 m/s^2 (20-30 % of ``a_y``).  A sliding vehicle
+departs far more (``a_y - r V`` of 1 m/s^2 and more, sideslip rates of 5-17 deg/s).
 
 The quasi-steady part ends at the first sample where the speed has dropped below the
 tolerance band or an axle's slip angle passes the limit: the onset of sliding, reported with
@@ -45,10 +53,10 @@ DEG = 180.0 / np.pi
 #: Speed tolerance of a quasi-steady sample, fraction of the target speed [-].
 SPEED_TOLERANCE = 0.05
 #: Largest sideslip rate of a quasi-steady sample [deg/s].
-SIDESLIP_RATE_LIMIT_DEGPS = 2.0
+SIDESLIP_RATE_LIMIT_DEGPS = 5.0
 #: Relative tolerance [-] and floor [m/s^2] of ``|a_y - r V|`` of a quasi-steady sample.
-AY_RV_TOLERANCE = 0.10
-AY_RV_FLOOR_MPS2 = 0.1
+AY_RV_TOLERANCE = 0.25
+AY_RV_FLOOR_MPS2 = 0.2
 #: Largest axle slip angle of a quasi-steady sample [deg].
 SLIP_ANGLE_LIMIT_DEG = 10.0
 #: Declared lateral-acceleration range of the understeer gradient fit [m/s^2].

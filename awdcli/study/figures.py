@@ -1,7 +1,10 @@
 """Study charts: rating bars (thesis fig. 6.13/6.20), overlaid drawbar pull, efficiency and
 force-slip curves (fig. 6.9-6.12, 6.15, 6.19), handling diagrams with the neutral steer line
 (fig. 6.14, 6.27) and time histories.  Every chart has a title, axis labels with units and a
-legend naming the cases.
+legend naming the cases, placed beside the axes so that it hides no curve.  Curves of the
+drawbar pull test and of the handling diagram are drawn in full where the samples are
+quasi-steady and faded elsewhere; overlaid cases differ in colour and line style.  The
+tractive efficiency chart comes with its curves as a table (``<name>.csv``).
 """
 
 from __future__ import annotations
@@ -16,8 +19,8 @@ import pandas as pd
 from awdcli.metrics import MetricContext
 from awdcli.metrics.handling import handling_curve, limit_index, neutral_steer_deg
 from awdcli.metrics.series import MissingChannel
-from awdcli.metrics.traction import traction_curves
-from awdcli.outputs import save_figure
+from awdcli.metrics.traction import efficiency_curve, traction_curves
+from awdcli.outputs import save_figure, write_table
 
 _UNITS = [
     ("_deg_per_g", "deg/g"), ("_mps2_per_deg", "(m/s²)/deg"), ("_1ps", "1/s"), ("_degps", "deg/s"),
@@ -168,11 +171,12 @@ def _curve_figure(kind: str, cases: pd.DataFrame, load, contexts, label_keys, gr
         lab = _case_label(row, label_keys)
         c = colours(i % 10)
         ls = LINE_STYLES[i % len(LINE_STYLES)]
+        lw = max(2.6 - 0.35 * i, 1.2)  # earlier cases wider: a solid line shows around a later dashed one
         try:
             if kind == "handling_diagram":
                 hc = handling_curve(ch, ctx)
                 k = limit_index(hc["ay_mps2"].to_numpy()) + 1  # up to the handling limit
-                _plot_steady(ax, hc["ay_mps2"][:k], hc["steer_deg"][:k], hc["quasi_steady"][:k], c, ls, lab)
+                _plot_steady(ax, hc["ay_mps2"][:k], hc["steer_deg"][:k], hc["quasi_steady"][:k], c, ls, lab, lw)
                 if "speed_kmh" in ch.columns and len(ch):
                     head = ch["speed_kmh"].to_numpy()[: max(len(ch) // 20, 1)]
                     speeds.add(round(float(np.median(head)), 0))  # the speed the test starts at
@@ -180,7 +184,7 @@ def _curve_figure(kind: str, cases: pd.DataFrame, load, contexts, label_keys, gr
                 cur = traction_curves(ch, ctx)
                 qs = cur["quasi_steady"].to_numpy()
                 if kind == "drawbar_pull_slip":
-                    _plot_steady(ax, 100 * cur["slip"], cur["drawbar_pull_N"], qs, c, ls, lab)
+                    _plot_steady(ax, 100 * cur["slip"], cur["drawbar_pull_N"], qs, c, ls, lab, lw)
                 elif kind == "force_slip":
                     _plot_steady(ax, 100 * cur["slip_front"], cur["force_front_N"], qs, c, "-", f"{lab}: front axle")
                     _plot_steady(ax, 100 * cur["slip_rear"], cur["force_rear_N"], qs, c, "--", f"{lab}: rear axle")
@@ -192,7 +196,7 @@ def _curve_figure(kind: str, cases: pd.DataFrame, load, contexts, label_keys, gr
                     ok = np.isfinite(cur["tractive_efficiency"]).to_numpy()
                     fd = cur["drawbar_pull_N"][ok]
                     _plot_steady(ax, fd, cur["tractive_efficiency"][ok], qs[ok], c, "-" if single else ls,
-                                 f"{lab}: tractive efficiency" if single else lab)
+                                 f"{lab}: tractive efficiency" if single else lab, 1.6 if single else lw)
                     if single:  # fig. 6.10/6.11: the three factors and the slip
                         for n, fls in (("transmission_efficiency", ":"), ("slip_efficiency", "--"),
                                        ("motion_efficiency", "-.")):
@@ -284,6 +288,23 @@ def _time_history_figure(channels: Sequence[str], cases: pd.DataFrame, load, lab
     return fig, plotted
 
 
+def efficiency_table(cases: pd.DataFrame, load, contexts) -> pd.DataFrame:
+    """The efficiency curves of the cases against the drawbar pull, one block of rows per case
+    (:func:`awdcli.metrics.traction.efficiency_curve`, first column ``case_id``)."""
+    frames = []
+    for _, row in cases.iterrows():
+        ch = load(row["case_id"])
+        if ch is None:
+            continue
+        try:
+            cur = efficiency_curve(ch, contexts.get(row["case_id"], MetricContext()))
+        except MissingChannel:
+            continue
+        cur.insert(0, "case_id", row["case_id"])
+        frames.append(cur)
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
 def render_all(run, summary: pd.DataFrame, ratings: pd.DataFrame, rating_specs: Sequence[dict],
                figure_specs: Sequence[dict], contexts: Mapping[str, MetricContext],
                varied_keys: Sequence[str], study_name: str = "") -> tuple[list[Path], list[str]]:
@@ -341,10 +362,14 @@ def render_all(run, summary: pd.DataFrame, ratings: pd.DataFrame, rating_specs: 
                     errors.append(f"figure {name}: no case in the group has a usable time history")
                     continue
                 written.append(save_figure(fig, run.figures / name))
+                if ftype == "tractive_efficiency":  # the curves as a table beside the figure
+                    table = efficiency_table(df, load, contexts)
+                    if len(table):
+                        written.append(write_table(table, run.figures / name.replace(".png", ".csv")))
         except Exception as exc:  # a figure must not lose the results already written
             errors.append(f"figure {spec.get('type')}: {type(exc).__name__}: {exc}")
     keep = {p.resolve() for p in written}
-    for old in run.figures.glob("*.png"):
+    for old in [*run.figures.glob("*.png"), *run.figures.glob("*.csv")]:
         if old.resolve() not in keep:
             old.unlink()  # a figure of an earlier run of this directory, no longer valid
     return written, errors

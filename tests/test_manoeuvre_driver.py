@@ -201,3 +201,37 @@ def test_undrivable_manoeuvre_is_input_error(vehicle, man, field):
 def test_bad_manoeuvre_parameters_follow_the_error_contract(man):
     with pytest.raises(InputError):
         load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-O-O", "manoeuvre": man})
+
+
+def test_drawbar_plan_is_a_load_vehicle_with_hold(vehicle):
+    (s,) = _plan(vehicle, type="drawbar_pull", hold_s=30.0, hold_fraction=0.9, crawl_speed_kmh=0.36,
+                 duration_s=100.0)
+    p = s.driver
+    assert p.load_vehicle and p.hold_s == 30.0 and p.hold_fraction == 0.9
+    assert p.crawl_speed_mps == pytest.approx(0.1)
+    assert s.duration_s == pytest.approx(130.0)  # the ramp's limit plus the hold
+    dd = np.zeros(D.N_DRIVER_DISC)
+    # the capacity table, faded below the crawl speed, never negative
+    assert D.towing_force(12.0, dd, 4.0, p) == pytest.approx(table_linear(12.0, p.tow_t, p.tow_v))
+    assert D.towing_force(12.0, dd, 0.05, p) == pytest.approx(0.5 * table_linear(12.0, p.tow_t, p.tow_v))
+    assert D.towing_force(12.0, dd, -0.2, p) == 0.0
+    # full slip starts the hold at 90 % of the pull, which ends the test after hold_s
+    assert D.load_update(20.0, dd, False, 9000.0, p) == D.LOAD_RUN
+    assert D.load_update(20.0, dd, True, 10000.0, p) == D.LOAD_HOLD_STARTED
+    assert D.towing_force(25.0, dd, 4.0, p) == pytest.approx(9000.0)
+    assert D.driver_next_time(dd, p) == pytest.approx(50.0)
+    assert D.load_update(49.0, dd, True, 10000.0, p) == D.LOAD_RUN
+    assert D.load_update(50.0, dd, False, 10000.0, p) == D.LOAD_DONE
+
+
+@pytest.mark.parametrize("man, field", [
+    ({"hold_fraction": 0.0}, "manoeuvre.hold_fraction"),
+    ({"hold_fraction": 1.5}, "manoeuvre.hold_fraction"),
+    ({"hold_s": -1.0}, "manoeuvre.hold_s"),
+    ({"crawl_speed_kmh": 20.0}, "manoeuvre"),
+])
+def test_bad_drawbar_hold_is_input_error(man, field):
+    with pytest.raises(InputError) as e:
+        load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-L-O",
+                   "manoeuvre": {"type": "drawbar_pull", **man}})
+    assert e.value.field == field

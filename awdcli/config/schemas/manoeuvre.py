@@ -96,7 +96,7 @@ class DrawbarPull(_SpeedHeld):
     hold_s: NonNegative = Field(
         0.0, description="hold the load this long once full slip is reached [s]; 0 ends the test at full slip"
     )
-    hold_fraction: Optional[Fraction] = Field(
+    hold_fraction: Optional[Annotated[float, Field(strict=True, gt=0, le=1, allow_inf_nan=False)]] = Field(
         None, description="load held during hold_s as a fraction of the drawbar pull at full slip (the maximum) "
         "[-]; default: the capacity reached at full slip is held, so the vehicle stays at full slip"
     )
@@ -114,8 +114,6 @@ class DrawbarPull(_SpeedHeld):
     def _crawl(self) -> "DrawbarPull":
         if self.crawl_speed_kmh >= self.speed_kmh:
             raise ValueError("crawl_speed_kmh must be below speed_kmh")
-        if self.hold_fraction is not None and self.hold_fraction <= 0.0:
-            raise ValueError("hold_fraction must be > 0")
         return self
 
 

@@ -1,32 +1,34 @@
 """Wall time of one drawbar pull case behind the load vehicle (6.2.1) and the quasi-steady
-part of its curve, against the load ramp rate.
+reach of its curve, against the load ramp.
 
-The ramp rate of the load vehicle's braking capacity sets both the cost of a case and how far
-along the pull-slip curve the samples stay quasi-steady (``|m a_x| < 2 %`` of the pull): at
-full slip the curve flattens, the slip runs away and the vehicle decelerates, so a faster
-ramp ends the quasi-steady part at a lower slip.  For each rate the script prints the
-simulated and wall time, the CPU time, the reported (quasi-steady) maximum drawbar pull, its
-slip, and the largest towing force of the run.
+The load vehicle's braking capacity grows at ``towing_force_rate_N_per_s`` and slower while
+the test vehicle decelerates (``inertia_limit``: it stops growing where ``m |a|`` reaches that
+fraction of it).  A constant ramp (``--inertia-limit 0.5`` comes close) makes the vehicle
+decelerate ever faster as the pull-slip curve flattens towards full slip, so its samples
+stop being quasi-steady (``|m a_x| < 2 %`` of the pull) well before the peak, and for a
+vehicle with a small pull (FWD, RWD) nearly everywhere, since the inertia ratio scales with
+``rate / (F dF/di)``.  For each setting the script prints the simulated and wall time, the
+CPU time, the reported (quasi-steady) maximum drawbar pull, its slip, and the largest towing
+force of the run.
 
-Measured (O-L-O on clay, tyres at 1 bar, rk4 1 ms, one process on the shared 2-core
-machine; the wall time depends on how many other jobs share it):
+Measured (clay, tyres at 1 bar, rk4 1 ms, one process on the shared 2-core machine; wall
+times depend on how many other jobs share it, the CPU time of the O-L-O default is 12 s):
 
-========  ============  ===================================  ==================  ===========
-rate N/s  simulated s   time                                 quasi-steady max N  slip at max
-========  ============  ===================================  ==================  ===========
-100       147           CPU 12.2 s (wall 54 s at load 18)    13 360              0.64
-200       76            wall 10.4 s (machine nearly idle)    12 090              0.43
-2000      11            --                                   none quasi-steady   --
-========  ============  ===================================  ==================  ===========
-
-The curve's own peak (the largest pull the tyres give while the vehicle decelerates to full
-slip) is about 13.7 kN at slip 0.8; the default 100 N/s reads 97.5 % of it at a quasi-steady
-point, 200 N/s 88 %.
+==============================  ======  ===========  ==========================  ===========
+ramp                            layout  simulated s  quasi-steady max N          slip at max
+==============================  ======  ===========  ==========================  ===========
+default: 200 N/s, limit 1 %     O-L-O   144          13 730 (peak tow 13 918)    0.84
+default: 200 N/s, limit 1 %     FWD     145          5 834 (peak tow 5 943)      0.83
+constant 100 N/s                O-L-O   147          13 360 (peak tow 14 475)    0.64
+constant 100 N/s                FWD     69           167 (none past the settle)  0.02
+constant 200 N/s                O-L-O   76           12 090                      0.43
+constant 2000 N/s               O-L-O   11           none quasi-steady           --
+==============================  ======  ===========  ==========================  ===========
 
 Usage::
 
-    python benchmarks/bench_drawbar.py                    # 100 N/s, O-L-O on clay
-    python benchmarks/bench_drawbar.py --rates 100,200 --layout O-VC-O --soil loam
+    python benchmarks/bench_drawbar.py                    # the default ramp, O-L-O on clay
+    python benchmarks/bench_drawbar.py --rates 100,200 --inertia-limit 0.5 --layout FWD
 """
 
 from __future__ import annotations
@@ -40,10 +42,10 @@ from awdcli.metrics import traction
 from awdcli.study.load import context_from_case
 
 
-def case_for(layout: str, soil: str, rate: float):
+def case_for(layout: str, soil: str, rate: float, inertia_limit: float):
     return load_case({
         "vehicle": "defender110", "soil": soil, "layout": layout,
-        "manoeuvre": {"type": "drawbar_pull", "towing_force_rate_N_per_s": rate},
+        "manoeuvre": {"type": "drawbar_pull", "towing_force_rate_N_per_s": rate, "inertia_limit": inertia_limit},
         "solver": {"method": "rk4", "output_step_s": 0.05},
         "overrides": {"vehicle.tyre.inflation_pressure_front_bar": 1.0,
                       "vehicle.tyre.inflation_pressure_rear_bar": 1.0},
@@ -52,12 +54,14 @@ def case_for(layout: str, soil: str, rate: float):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rates", default="100", help="comma-separated ramp rates [N/s]")
+    ap.add_argument("--rates", default="200", help="comma-separated ramp rates [N/s]")
+    ap.add_argument("--inertia-limit", type=float, default=0.01,
+                    help="inertia force at which the load stops growing, fraction of the load [-]")
     ap.add_argument("--layout", default="O-L-O")
     ap.add_argument("--soil", default="clay")
     a = ap.parse_args()
     for rate in (float(r) for r in a.rates.split(",")):
-        case = case_for(a.layout, a.soil, rate)
+        case = case_for(a.layout, a.soil, rate, a.inertia_limit)
         w0, c0 = time.perf_counter(), time.process_time()
         res = run_case(case)
         wall, cpu = time.perf_counter() - w0, time.process_time() - c0

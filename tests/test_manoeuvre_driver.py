@@ -148,8 +148,18 @@ def test_ramp_steer_plan_holds_final_angle(vehicle):
 def test_drawbar_plan_ramps_the_towing_force(vehicle):
     (s,) = _plan(vehicle, type="drawbar_pull", towing_force_rate_N_per_s=500.0, settle_time_s=2.0)
     p = s.driver
-    assert table_linear(1.9, p.tow_t, p.tow_v) == 0.0
-    assert table_linear(12.0, p.tow_t, p.tow_v) == pytest.approx(5000.0)
+    assert p.load_vehicle and p.load_rate_N_per_s == 500.0 and p.load_t0_s == 2.0
+    assert p.load_mass_kg == pytest.approx(vehicle.mass.gross_mass_kg)
+    xd, dd = D.initial_driver_state(p, 1, 4.0, 0.0, launch=False)
+    assert D.load_capacity(1.9, xd, dd, p) == 0.0
+    # steady speed: the capacity grows at the set rate; decelerating at m |a| = 1 % of the
+    # capacity plus the floor: it stops growing
+    assert D.load_growth(3.0, xd, dd, 4.0, p) == pytest.approx(500.0)
+    xd[D.XD_LOAD] = 5000.0
+    decel = (0.01 * 5000.0 + D.LOAD_INERTIA_FLOOR_N) / p.load_mass_kg
+    assert D.load_growth(3.0, xd, dd, 4.0 - decel * D.LOAD_FILTER_S, p) == pytest.approx(0.0, abs=1e-9)
+    assert D.load_growth(3.0, xd, dd, 4.0 - 0.5 * decel * D.LOAD_FILTER_S, p) == pytest.approx(250.0)
+    assert D.load_growth(3.0, xd, dd, 4.0 + decel * D.LOAD_FILTER_S, p) == pytest.approx(500.0)
     assert p.speed_mode == D.SPEED_WHEEL and not p.brake_control
     assert s.transfer_range == "low" and s.gear == 1
     facts = vehicle_facts(vehicle)
@@ -210,18 +220,20 @@ def test_drawbar_plan_is_a_load_vehicle_with_hold(vehicle):
     assert p.load_vehicle and p.hold_s == 30.0 and p.hold_fraction == 0.9
     assert p.crawl_speed_mps == pytest.approx(0.1)
     assert s.duration_s == pytest.approx(130.0)  # the ramp's limit plus the hold
-    dd = np.zeros(D.N_DRIVER_DISC)
-    # the capacity table, faded below the crawl speed, never negative
-    assert D.towing_force(12.0, dd, 4.0, p) == pytest.approx(table_linear(12.0, p.tow_t, p.tow_v))
-    assert D.towing_force(12.0, dd, 0.05, p) == pytest.approx(0.5 * table_linear(12.0, p.tow_t, p.tow_v))
-    assert D.towing_force(12.0, dd, -0.2, p) == 0.0
+    xd, dd = D.initial_driver_state(p, 1, 4.0, 0.0, launch=False)
+    xd[D.XD_LOAD] = 7000.0
+    # the capacity, faded below the crawl speed, never negative
+    assert D.towing_force(12.0, xd, dd, 4.0, p) == pytest.approx(7000.0)
+    assert D.towing_force(12.0, xd, dd, 0.05, p) == pytest.approx(3500.0)
+    assert D.towing_force(12.0, xd, dd, -0.2, p) == 0.0
     # full slip starts the hold at 90 % of the pull, which ends the test after hold_s
-    assert D.load_update(20.0, dd, False, 9000.0, p) == D.LOAD_RUN
-    assert D.load_update(20.0, dd, True, 10000.0, p) == D.LOAD_HOLD_STARTED
-    assert D.towing_force(25.0, dd, 4.0, p) == pytest.approx(9000.0)
+    assert D.load_update(20.0, dd, False, 9000.0, 7000.0, p) == D.LOAD_RUN
+    assert D.load_update(20.0, dd, True, 10000.0, 11000.0, p) == D.LOAD_HOLD_STARTED
+    assert D.towing_force(25.0, xd, dd, 4.0, p) == pytest.approx(9000.0)
+    assert D.load_growth(25.0, xd, dd, 3.0, p) == 0.0
     assert D.driver_next_time(dd, p) == pytest.approx(50.0)
-    assert D.load_update(49.0, dd, True, 10000.0, p) == D.LOAD_RUN
-    assert D.load_update(50.0, dd, False, 10000.0, p) == D.LOAD_DONE
+    assert D.load_update(49.0, dd, True, 10000.0, 9000.0, p) == D.LOAD_RUN
+    assert D.load_update(50.0, dd, False, 10000.0, 9000.0, p) == D.LOAD_DONE
 
 
 @pytest.mark.parametrize("man, field", [

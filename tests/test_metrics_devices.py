@@ -77,3 +77,12 @@ def test_wind_up_never_exceeds_the_bias(tf, tr):
     # min(|a|, |b|) <= |b - a| / 2 whenever a and b have opposite signs
     ch = shafts([tf], [tr])
     assert devices.wind_up_torque(ch)[0] <= abs(devices.bias_torque(ch)[0]) + 1e-9
+
+
+def test_no_torque_reversal_steer_in_a_straight_line():
+    # a locked centre accelerating in a straight line may carry opposite-sign torques (rear
+    # axle pushing, front braked by a smaller rolling radius): that is no turn
+    ch = shafts([-20.0, -30.0], [300.0, 320.0], steer=[0.0, 0.0])
+    m = devices.device_metrics(ch, MetricContext())
+    assert m["wind_up_torque_Nm"] == pytest.approx(30.0)
+    assert math.isnan(m["torque_reversal_steer_deg"])

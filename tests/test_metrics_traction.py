@@ -171,3 +171,34 @@ def test_no_positive_drawbar_pull_no_efficiency():
     m = traction.efficiency_metrics(drawbar_history(), ctx)
     assert math.isnan(m["max_tractive_efficiency"]) and math.isnan(m["motion_efficiency"])
     assert traction.traction_metrics(drawbar_history(), ctx)["max_drawbar_pull_N"] < 0
+
+
+def test_run_without_towing_force_is_read_over_every_moving_sample():
+    # an acceleration: no load, the vehicle accelerates (never quasi-steady in the drawbar
+    # sense), yet its peak tractive forces are the traction criteria of the run
+    ch = drawbar_history()
+    ch["towing_force_N"] = 0.0
+    ch["ax_mps2"] = 2.0
+    m = traction.traction_metrics(ch, MetricContext(mass_kg=2950.0, smooth_s=0.0))
+    assert m["max_net_tractive_force_front_N"] == pytest.approx(2000.0, rel=1e-4)
+    assert math.isnan(m["peak_towing_force_N"]) or m["peak_towing_force_N"] == 0.0
+
+
+def test_drawbar_maximum_only_at_quasi_steady_samples():
+    # the load exceeds the pull by m a_x: 2950 kg decelerating at 0.1 m/s^2 past i = 0.5, so
+    # the samples past the peak of 1000 sin(pi i) per wheel are not quasi-steady, and
+    # neither is the peak itself; the reported maximum is the last quasi-steady sample
+    ch = drawbar_history()
+    i = ch["slip_FL"].to_numpy()
+    fd = 4000.0 * np.sin(np.pi * i)
+    ax = np.where(i > 0.4, -0.1 * (i - 0.4) / 0.1, 0.0)  # decelerating ever faster
+    ch["ax_mps2"] = ax
+    ch["towing_force_N"] = fd - 2950.0 * ax
+    ctx = MetricContext(mass_kg=2950.0, smooth_s=0.0)
+    steady = traction.quasi_steady(ch, ctx)
+    assert steady[i < 0.4].all() and not steady[i > 0.6].any()
+    m = traction.traction_metrics(ch, ctx)
+    k = int(np.argmin(np.abs(fd - m["max_drawbar_pull_N"])))
+    assert abs(2950.0 * ax[k]) < 0.02 * fd[k] and m["inertia_ratio_at_max_drawbar_pull"] < 0.02
+    assert m["max_drawbar_pull_N"] < 0.99 * fd.max()
+    assert m["peak_towing_force_N"] == pytest.approx(np.max(fd - 2950.0 * ax))

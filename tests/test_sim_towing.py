@@ -51,27 +51,22 @@ def _run_drawbar(layout, manoeuvre, soil="clay", method="rk4"):
 
 @pytest.fixture(scope="module")
 def held_at_full_slip():
-    # O-L-O on clay: the load grows from 6 kN at 300 N/s to full slip, where its capacity is
-    # held for 2 s: the load can then hold back far more than the tyres deliver
+    # O-L-O on clay: the load grows from 6 kN at 300 N/s (hardly held back by the vehicle's
+    # deceleration: inertia_limit 0.5) to full slip, where its capacity is held for 2 s: the
+    # load can then hold back far more than the tyres deliver
     man = {"settle_time_s": 1.0, "initial_towing_force_N": 6000.0, "towing_force_rate_N_per_s": 300.0,
-           "duration_s": 60.0, "hold_s": 2.0}
+           "inertia_limit": 0.5, "duration_s": 60.0, "hold_s": 2.0}
     return _run_drawbar("O-L-O", man)
 
 
 def test_load_never_drives_the_vehicle_backwards(held_at_full_slip):
-    from awdcli.manoeuvres.plan import plan_manoeuvre
-    from awdcli.sim.tables import table_linear
-
     case, res = held_at_full_slip
     ch = res.channels
     kinds = [e["kind"] for e in res.meta["events"]]
     assert "load" in kinds and res.meta["terminated"] == "stop condition reached"
     t_hold = next(e["time_s"] for e in res.meta["events"] if e["kind"] == "load")
     assert ch["time_s"].iloc[-1] == pytest.approx(t_hold + 2.0, abs=0.03)
-    (stage,) = plan_manoeuvre(case.manoeuvre, case.vehicle)
-    p = stage.driver
-    cap = np.array([table_linear(t, p.tow_t, p.tow_v) for t in ch["time_s"]])
-    cap = np.where(ch["time_s"] >= t_hold, table_linear(t_hold, p.tow_t, p.tow_v), cap)
+    cap = ch["load_capacity_N"].to_numpy()
     tow = ch["towing_force_N"].to_numpy()
     vx = ch["vx_mps"].to_numpy()
     assert vx.min() > 0.0  # held back to a crawl, never dragged backwards
@@ -118,7 +113,8 @@ def test_drawbar_pull_ends_at_the_crawl_when_one_axle_keeps_rolling(method):
     # front axle still rolls, so the mean driven slip stays below stop_slip; full slip is
     # reached when the load has pulled the vehicle down to its crawl, never backwards
     case, res = _run_drawbar({"code": "O-VC-O", "centre": {"type": "vc", "fluid": "D"}},
-                             {"settle_time_s": 0.5, "towing_force_rate_N_per_s": 4000.0, "duration_s": 20.0},
+                             {"settle_time_s": 0.5, "towing_force_rate_N_per_s": 4000.0, "inertia_limit": 0.5,
+                              "duration_s": 20.0},
                              method=method)
     ch = res.channels
     assert res.meta["terminated"] == "stop condition reached"
@@ -133,7 +129,8 @@ def test_drawbar_pull_ends_at_the_crawl_when_one_axle_keeps_rolling(method):
 @pytest.mark.slow
 def test_held_load_lets_the_viscous_coupling_hump_and_recover_traction():
     # thesis 6.3.3.1 (lines ~7509-7537): O-VC-O on clay reaches full slip on the rear axle with
-    # the coupling in shear mode; the load is then held at 90 % of the pull at full slip.  The
+    # the coupling in shear mode (a fast ramp, to keep the test short); the load is then held
+    # at 90 % of the pull at full slip.  The
     # rear axle spins, the coupling heats and humps, both axles then drive and the vehicle
     # pulls the same load again at speed, at a moderate slip ("a better chance to recover
     # traction").
@@ -141,7 +138,7 @@ def test_held_load_lets_the_viscous_coupling_hump_and_recover_traction():
     from awdcli.metrics.context import MetricContext
 
     case, res = _run_drawbar("O-VC-O", {"settle_time_s": 1.0, "towing_force_rate_N_per_s": 1000.0,
-                                        "hold_s": 30.0, "hold_fraction": 0.9})
+                                        "inertia_limit": 0.5, "hold_s": 30.0, "hold_fraction": 0.9})
     ch = res.channels
     t = ch["time_s"].to_numpy()
     t_hold = next(e["time_s"] for e in res.meta["events"] if e["kind"] == "load")
@@ -154,9 +151,10 @@ def test_held_load_lets_the_viscous_coupling_hump_and_recover_traction():
     before = (t > t_hump - 3.0) & (t < t_hump)
     after = t > t_hump + 4.0
     assert after.sum() > 50
-    # before the hump: rear axle at full slip, front axle rolling, the vehicle held to a crawl
+    # before the hump: rear axle at full slip, front axle rolling, the vehicle nearly stopped
+    # (below 0.3 m/s, about the crawl of the load)
     assert rear[before].min() > 0.9 and front[before].max() < 0.2
-    assert vx[before].max() < case.manoeuvre.crawl_speed_mps + 0.01
+    assert vx[before].max() < 0.3
     # after the hump: the same held load pulled at more than 9 km/h with both axles below 0.5 slip
     held = tow[after].mean()
     assert np.ptp(tow[after]) < 1e-6 * held

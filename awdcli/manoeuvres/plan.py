@@ -26,7 +26,9 @@ Readings and defaults (the thesis gives the manoeuvres in prose, 4.4 and 6.2):
   controlled and falls as the slip grows.  Behind the vehicle a load vehicle brakes
   (:mod:`awdcli.sim.driver`, ``load_vehicle``): its braking capacity is zero for
   ``settle_time_s``, then grows from ``initial_towing_force_N`` at
-  ``towing_force_rate_N_per_s``; the towing force is that capacity, faded to zero below
+  ``towing_force_rate_N_per_s``, slower while the test vehicle decelerates (the capacity
+  stops growing where the vehicle's inertia force reaches ``inertia_limit``, 1 %, of it, so
+  the curve stays quasi-steady up to full slip); the towing force is that capacity, faded to zero below
   ``crawl_speed_kmh``, so it holds the vehicle back to a crawl but never drags it backwards.
   The slip sweeps from free rolling to full slip: the mean driven-wheel slip reaches
   ``stop_slip``, or the load has pulled the vehicle down to the crawl (one axle at full slip
@@ -294,20 +296,18 @@ def _plan(m, vehicle) -> list[Stage]:
         t0 = float(m.settle_time_s)
         hold = float(m.hold_s)
         T = float(m.duration_s) + hold
-        f0 = float(m.initial_towing_force_N)
-        rate = float(m.towing_force_rate_N_per_s)
-        pts = [(0.0, 0.0), (t0, 0.0), (t0, f0), (max(T, t0 + 1e-6), f0 + rate * max(T - t0, 1e-6))]
-        if t0 == 0.0:
-            pts = pts[2:]
         p = _driver(
-            tow=as_table(pts),
             speed=_const(v),
             speed_mode=SPEED_WHEEL,
             pid=m.speed_control,
             gear=None,
             shift_time_s=facts.shift_time_s,
         )
-        p = p._replace(load_vehicle=True, crawl_speed_mps=float(m.crawl_speed_mps), hold_s=hold,
+        p = p._replace(load_vehicle=True, load_t0_s=t0, load_f0_N=float(m.initial_towing_force_N),
+                       load_rate_N_per_s=float(m.towing_force_rate_N_per_s),
+                       load_inertia_fraction=float(m.inertia_limit),
+                       load_mass_kg=float(vehicle.mass.gross_mass_kg),
+                       crawl_speed_mps=float(m.crawl_speed_mps), hold_s=hold,
                        hold_fraction=0.0 if m.hold_fraction is None else float(m.hold_fraction))
         st = Stage(p, T, v, int(m.gear), launch=False, stop_mode=STOP_SLIP, stop_slip=float(m.stop_slip),
                    stop_after_s=t0, target_speed_mps=v, transfer_range=rng)

@@ -20,8 +20,9 @@ propeller shaft torques ``T_front`` and ``T_rear`` [N m] and the wheels' powers:
   axle drives the driveline backwards and ``min(|T_front|, |T_rear|)`` circulates; when they
   have the same sign none does.  ``wind_up_torque_Nm`` is its maximum over the run, and
   ``torque_reversal_steer_deg`` the smallest mean road-wheel steer angle (magnitude) at which
-  the shaft torques first have opposite signs (a tight turn with a locked centre; NaN when
-  they never do or without a steer channel).
+  the shaft torques first have opposite signs in a turn (steer above 0.5 deg; a tight turn
+  with a locked centre; NaN in a straight line, when they never do or without a steer
+  channel).
 """
 
 from __future__ import annotations
@@ -33,6 +34,9 @@ import pandas as pd
 
 from awdcli.metrics.context import MetricContext
 from awdcli.metrics.series import FRONT, REAR, col, has, time
+
+#: Smallest mean steer angle of a turn for the torque reversal [deg].
+MIN_TURN_STEER_DEG = 0.5
 
 _DEVICE = re.compile(r"^device_torque_(?P<name>.+)_Nm$")
 
@@ -79,13 +83,15 @@ def circulating_power(ch: pd.DataFrame) -> np.ndarray:
 
 
 def torque_reversal_steer(ch: pd.DataFrame) -> float:
-    """Smallest ``|steer|`` [deg] at which the propeller shaft torques first have opposite signs."""
+    """``|steer|`` [deg] where the propeller shaft torques first have opposite signs in a turn
+    (steer beyond ``MIN_TURN_STEER_DEG``); NaN in a straight line or without a reversal."""
     if not has(ch, "steer_deg"):
         return float("nan")
-    hits = np.flatnonzero(wind_up_torque(ch) > 0.0)
+    steer = np.abs(col(ch, "steer_deg"))
+    hits = np.flatnonzero((wind_up_torque(ch) > 0.0) & (steer > MIN_TURN_STEER_DEG))
     if hits.size == 0:
         return float("nan")
-    return float(np.abs(col(ch, "steer_deg"))[hits[0]])
+    return float(steer[hits[0]])
 
 
 def device_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:

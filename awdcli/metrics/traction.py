@@ -91,9 +91,14 @@ def inertia_force(ch: pd.DataFrame, ctx: MetricContext) -> np.ndarray:
     return np.zeros(len(t))
 
 
+def towed(ch: pd.DataFrame) -> bool:
+    """True when the run has a towing force (a drawbar pull test)."""
+    return has(ch, "towing_force_N") and bool(np.any(col(ch, "towing_force_N") > 0.0))
+
+
 def loaded_phase(ch: pd.DataFrame) -> np.ndarray:
-    """Samples of the test phase (the load applied): the towing force is applied (all samples without the channel)."""
-    if has(ch, "towing_force_N"):
+    """Samples of the test phase: the towing force is applied (all samples of a run without one)."""
+    if towed(ch):
         return col(ch, "towing_force_N") > 0.0
     return np.ones(len(ch), dtype=bool)
 
@@ -103,14 +108,19 @@ def quasi_steady(ch: pd.DataFrame, ctx: MetricContext, tolerance: float = QUASI_
     """Quasi-steady samples of a drawbar pull test (module docstring).
 
     ``|m a_x| < tolerance |F_d|`` (both smoothed over ``ctx.smooth_s``), in the
-    test phase (:func:`loaded_phase`), at a forward speed above ``MIN_SPEED_MPS``.
+    test phase (:func:`loaded_phase`), at a forward speed above ``MIN_SPEED_MPS``.  A run
+    without a towing force (:func:`towed`; an acceleration, say) is no drawbar test: there
+    every sample above ``MIN_SPEED_MPS`` counts.
     """
     t = time(ch)
+    moving = col(ch, "vx_mps") > MIN_SPEED_MPS
+    if not towed(ch):
+        return moving
     fd = smooth(drawbar_pull(ch, ctx), t, ctx.smooth_s)
     ma = inertia_force(ch, ctx)
     with np.errstate(invalid="ignore"):
         ok = np.abs(ma) < tolerance * np.abs(fd)
-    return ok & loaded_phase(ch) & (col(ch, "vx_mps") > MIN_SPEED_MPS)
+    return ok & loaded_phase(ch) & moving
 
 
 def wheel_power(ch: pd.DataFrame) -> np.ndarray:

@@ -195,7 +195,7 @@ def build_model(case, stage: Stage, *, contact: int = CONTACT_TERRA, contact_k_N
         stop_after=float(stage.stop_after_s),
     )
     spec, keep = channel_layout(dt)
-    names = list(_CHASSIS_NAMES) + ["travel_m", "pid_integral_m", "pid_filter_mps"] + list(dt.state_names)
+    names = list(_CHASSIS_NAMES) + ["travel_m", "pid_integral_m", "pid_filter_mps", "load_capacity_N", "load_speed_filter_mps"] + list(dt.state_names)
     # initial state
     v0 = float(stage.initial_speed_mps)
     x = np.zeros(IX_DT + P.n_dt)

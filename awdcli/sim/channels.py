@@ -48,7 +48,8 @@ CH_INPUT_POWER = 25
 CH_TARGET_SPEED = 26
 CH_CLUTCH_CMD = 27
 CH_AZ = 28
-N_BODY_CH = 29
+CH_LOAD_CAPACITY = 29
+N_BODY_CH = 30
 
 # per-wheel block
 CH_W_STEER = 0
@@ -102,6 +103,7 @@ _BODY = [
     ("target_speed_kmh", MPS2KMH),
     ("clutch_command", 1.0),
     ("az_mps2", 1.0),
+    ("load_capacity_N", 1.0),
 ]
 assert len(_BODY) == N_BODY_CH
 

@@ -7,7 +7,9 @@ right-hand side and :func:`driver_update` between integration steps (or at event
 * Continuous driver states (``N_DRIVER_STATE``, integrated with the vehicle):
   ``XD_INTEGRAL`` the PID integral of the speed error [m] and ``XD_FILTER`` the first-order
   filtered measured speed [m/s] from which the derivative term is taken (derivative on the
-  measurement, no set-point kick).
+  measurement, no set-point kick); ``XD_LOAD`` the load vehicle's braking capacity [N] and
+  ``XD_LOAD_FILTER`` the first-order filtered vehicle speed [m/s] from which the load
+  controller reads the deceleration.
 * Discrete driver states (``N_DRIVER_DISC``, changed only by :func:`driver_update` and
   :func:`load_update`):
   ``DD_GEAR`` the engaged gear (0 neutral, 1..5), ``DD_PHASE`` the shift phase
@@ -30,26 +32,29 @@ circumferential speed of the driven wheels (``omega * r``), used by the drawbar-
 that the vehicle slows down as the towing force grows and the wheels approach full slip.
 A negative controller output is applied as brake when ``brake_control`` is set.
 
-Load vehicle (``load_vehicle``, the drawbar-pull test of 6.2.1, fig. 6.8): the ``tow`` table
-is then the braking capacity of a load vehicle behind the test vehicle, not a force.  A
-brake can hold the test vehicle back but never drag it backwards: the towing force is the
-capacity while the test vehicle moves at or above ``crawl_speed_mps`` and falls linearly to
-zero at standstill below it (a regularised Coulomb brake),
-``F_tow = C(t) clip(V / V_crawl, 0, 1)``.  When the driven wheels reach full slip the
-programme either ends or, with ``hold_s > 0``, holds the load for ``hold_s``
+Load vehicle (``load_vehicle``, the drawbar-pull test of 6.2.1, fig. 6.8): behind the test
+vehicle a load vehicle brakes with a capacity ``C`` (state ``XD_LOAD``) that is zero until
+``load_t0_s``, then starts at ``load_f0_N`` and grows slowly.  A brake can hold the test
+vehicle back but never drag it backwards: the towing force is the capacity while the test
+vehicle moves at or above ``crawl_speed_mps`` and falls linearly to zero at standstill below
+it (a regularised Coulomb brake), ``F_tow = C clip(V / V_crawl, 0, 1)``.  The capacity grows
+at ``load_rate_N_per_s`` while the test vehicle keeps its speed, and slower while it
+decelerates, like an operator who waits for the test vehicle to settle::
+
+    dC/dt = rate * clip(1 - m max(-a, 0) / (k C + F_0), 0, 1)
+
+with ``m`` the test vehicle's gross mass (``load_mass_kg``), ``a`` its acceleration filtered
+over ``LOAD_FILTER_S`` (state ``XD_LOAD_FILTER``), ``k = load_inertia_fraction`` and
+``F_0 = LOAD_INERTIA_FLOOR_N``: the load stops growing where the inertia force ``m |a|``
+reaches ``k C`` (1 % by default, half the 2 % of a quasi-steady drawbar-pull sample), so the
+pull-slip curve stays quasi-steady up to full slip, where the curve flattens and a constant
+ramp would make the vehicle decelerate ever faster.  When the driven wheels reach full slip
+the programme either ends or, with ``hold_s > 0``, holds the load for ``hold_s``
 (:func:`load_update`): at the capacity reached at full slip (``hold_fraction <= 0``; the
 vehicle stays at full slip, pulled down to the crawl) or at ``hold_fraction`` times the
 drawbar pull at full slip (read as the maximum of the pull-slip curve).  The discrete states
 ``DD_LOAD_PHASE`` (``LOAD_RAMP``/``LOAD_HOLD``), ``DD_HOLD_T0`` [s] and ``DD_HOLD_F`` [N]
 carry the hold.
-
-Clutch modulation (``anti_stall``): like a driver who slips the clutch rather than stall the
-engine, the clutch command is limited to ``(w_e - w_stall) / (w_bite - w_stall)`` (clipped to
-0..1) of the engine speed ``w_e``: from rest the engine revs up towards the bite speed and the
-clutch transmits the torque the engine can give there, so a standing start on soft soil
-neither stalls the engine nor locks the clutch at zero speed.  Above the bite speed the
-command is the programme's (a stuck clutch at cruise is unaffected as long as its reduced
-static capacity still carries the torque).  Custom time tables switch it off.
 """
 
 from __future__ import annotations
@@ -71,7 +76,9 @@ PHASE_ENGAGE = 2
 
 XD_INTEGRAL = 0
 XD_FILTER = 1
-N_DRIVER_STATE = 2
+XD_LOAD = 2
+XD_LOAD_FILTER = 3
+N_DRIVER_STATE = 4
 
 DD_GEAR = 0
 DD_PHASE = 1
@@ -100,11 +107,18 @@ CMD_STEER = 4
 CMD_TOW = 5
 CMD_TARGET_SPEED = 6
 CMD_SPEED_MEAS = 7
-N_CMD = 8
+CMD_LOAD_CAPACITY = 8
+N_CMD = 9
 
 #: Tolerance on the up-shift speed [rad/s] (an event located at the shift point may land a
 #: rounding error below it).
 UPSHIFT_TOL_RADPS = 1e-6
+
+#: Time constant of the load controller's speed filter [s].
+LOAD_FILTER_S = 0.25
+#: Inertia force [N] the load controller tolerates at zero capacity (so that the small speed
+#: transients of the settle phase do not stop the load from growing).
+LOAD_INERTIA_FLOOR_N = 50.0
 
 #: Start time of "no ramp running" [s].
 NO_RAMP_T0 = -1.0e9
@@ -117,7 +131,8 @@ class DriverParams(NamedTuple):
     mean road-wheel angle [rad], ``tow`` the towing force at the hitch [N] (positive pulls
     backwards), ``throttle``/``brake``/``clutch`` fractions 0..1 (clutch 1 = engaged),
     ``gear`` gear numbers (held), ``speed`` the target speed [m/s].  With ``load_vehicle``
-    the ``tow`` table is the load vehicle's braking capacity [N] (module docstring).
+    the towing force comes from the load vehicle (module docstring) and the ``tow`` table is
+    not used.
     """
 
     steer_t: np.ndarray
@@ -150,7 +165,12 @@ class DriverParams(NamedTuple):
     anti_stall: bool  # the driver slips the clutch rather than stall the engine
     stall_speed_radps: float  # clutch fully open at or below this engine speed [rad/s]
     bite_speed_radps: float  # clutch command no longer limited above this engine speed [rad/s]
-    load_vehicle: bool = False  # the tow table is a load vehicle's braking capacity
+    load_vehicle: bool = False  # the towing force is a load vehicle's brake (module docstring)
+    load_t0_s: float = 0.0  # the load is applied from this time [s]
+    load_f0_N: float = 0.0  # braking capacity when the load is applied [N]
+    load_rate_N_per_s: float = 100.0  # growth rate of the capacity while the vehicle keeps its speed [N/s]
+    load_inertia_fraction: float = 0.01  # the capacity stops growing at m |a| = this fraction of it [-]
+    load_mass_kg: float = 1.0  # gross mass of the test vehicle [kg]
     crawl_speed_mps: float = 0.1  # the load's brake force fades to zero below this speed [m/s]
     hold_s: float = 0.0  # hold the load this long at full slip (0: the test ends there) [s]
     hold_fraction: float = 0.0  # held load / drawbar pull at full slip (<= 0: hold the capacity) [-]
@@ -244,35 +264,51 @@ def driver_commands(t, xd, dd, v_vehicle, v_wheel, engine_speed_radps, p, cmd, d
     cmd[CMD_CLUTCH] = _clip(clutch, 0.0, 1.0)
     cmd[CMD_GEAR] = gear
     cmd[CMD_STEER] = table_linear(t, p.steer_t, p.steer_v)
-    cmd[CMD_TOW] = towing_force(t, dd, v_vehicle, p)
+    cap = load_capacity(t, xd, dd, p)
+    cmd[CMD_TOW] = towing_force(t, xd, dd, v_vehicle, p)
+    cmd[CMD_LOAD_CAPACITY] = cap
+    dxd[XD_LOAD_FILTER] = (v_vehicle - xd[XD_LOAD_FILTER]) / LOAD_FILTER_S
+    dxd[XD_LOAD] = load_growth(t, xd, dd, v_vehicle, p)
     cmd[CMD_TARGET_SPEED] = target
     cmd[CMD_SPEED_MEAS] = v_meas
 
 
 @numba.njit(cache=True)
-def load_capacity(t, dd, p):
-    """Towing force table value, or the load vehicle's braking capacity [N] at time ``t``."""
-    if p.load_vehicle and int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+def load_capacity(t, xd, dd, p):
+    """The load vehicle's braking capacity [N] at time ``t`` (0 without a load vehicle)."""
+    if not p.load_vehicle or t < p.load_t0_s:
+        return 0.0
+    if int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
         return dd[DD_HOLD_F]
-    return table_linear(t, p.tow_t, p.tow_v)
+    return max(xd[XD_LOAD], 0.0)
 
 
 @numba.njit(cache=True)
-def towing_force(t, dd, v_vehicle, p):
+def load_growth(t, xd, dd, v_vehicle, p):
+    """Growth rate of the braking capacity [N/s] (module docstring); 0 before the load is
+    applied, during a hold and without a load vehicle."""
+    if not p.load_vehicle or t < p.load_t0_s or int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+        return 0.0
+    decel = max(-(v_vehicle - xd[XD_LOAD_FILTER]) / LOAD_FILTER_S, 0.0)
+    allowed = p.load_inertia_fraction * max(xd[XD_LOAD], 0.0) + LOAD_INERTIA_FLOOR_N
+    return p.load_rate_N_per_s * _clip(1.0 - p.load_mass_kg * decel / allowed, 0.0, 1.0)
+
+
+@numba.njit(cache=True)
+def towing_force(t, xd, dd, v_vehicle, p):
     """Towing force at the hitch [N] (positive pulls backwards).
 
     Without a load vehicle the ``tow`` table; with one the braking capacity limited to what
-    holds the vehicle at a crawl, ``C(t) clip(V / V_crawl, 0, 1)`` (module docstring): never
+    holds the vehicle at a crawl, ``C clip(V / V_crawl, 0, 1)`` (module docstring): never
     negative, and zero at standstill, so the load cannot drive the vehicle backwards.
     """
-    cap = load_capacity(t, dd, p)
     if not p.load_vehicle:
-        return cap
-    return max(cap, 0.0) * _clip(v_vehicle / p.crawl_speed_mps, 0.0, 1.0)
+        return table_linear(t, p.tow_t, p.tow_v)
+    return load_capacity(t, xd, dd, p) * _clip(v_vehicle / p.crawl_speed_mps, 0.0, 1.0)
 
 
 @numba.njit(cache=True)
-def load_update(t, dd, full_slip, pull_N, p):
+def load_update(t, dd, full_slip, pull_N, capacity_N, p):
     """Advance the load vehicle's programme at time ``t`` (called between steps).
 
     Parameters
@@ -285,6 +321,8 @@ def load_update(t, dd, full_slip, pull_N, p):
         The manoeuvre's stop condition holds (full slip of the driven wheels).
     pull_N : float
         Drawbar pull at ``t`` [N] (the held load of ``hold_fraction``).
+    capacity_N : float
+        Braking capacity at ``t`` [N] (the held load without ``hold_fraction``).
     p : DriverParams
 
     Returns
@@ -307,7 +345,7 @@ def load_update(t, dd, full_slip, pull_N, p):
     if p.hold_fraction > 0.0:
         dd[DD_HOLD_F] = p.hold_fraction * max(pull_N, 0.0)
     else:
-        dd[DD_HOLD_F] = table_linear(t, p.tow_t, p.tow_v)
+        dd[DD_HOLD_F] = capacity_N
     return LOAD_HOLD_STARTED
 
 
@@ -416,6 +454,8 @@ def initial_driver_state(
     """
     xd = np.zeros(N_DRIVER_STATE)
     xd[XD_FILTER] = v0_mps
+    xd[XD_LOAD] = p.load_f0_N
+    xd[XD_LOAD_FILTER] = v0_mps
     if p.speed_mode != SPEED_OPEN and p.ki > 0.0:
         xd[XD_INTEGRAL] = throttle0 / p.ki
     dd = np.zeros(N_DRIVER_DISC)

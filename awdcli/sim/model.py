@@ -13,7 +13,8 @@ State vector ``x`` (offsets are module constants)::
 
     [0:20)          chassis state (awdcli.vehicle.chassis layout)
     IX_TRAVEL       distance travelled by the CG [m]
-    IX_DRIVER..+2   driver states (PID integral [m], filtered speed [m/s])
+    IX_DRIVER..+4   driver states (PID integral [m], filtered speed [m/s], load capacity [N],
+                    filtered vehicle speed of the load controller [m/s])
     IX_DT..         drivetrain state (wheel and driveline speeds, shaft twists, unit states)
 
 Discrete state ``dd`` (float64): the driver's discrete states (``awdcli.sim.driver``,
@@ -59,6 +60,7 @@ from awdcli.drivetrain import kernel as dtk
 from awdcli.sim.driver import (
     CMD_BRAKE,
     CMD_CLUTCH,
+    CMD_LOAD_CAPACITY,
     CMD_STEER,
     CMD_TARGET_SPEED,
     CMD_THROTTLE,
@@ -335,6 +337,7 @@ def rhs(t, x, dd, P, dx, ch, ev):
     ch[C.CH_GEAR] = gear
     ch[C.CH_CLUTCH_LOCKED] = 1.0 if locked else 0.0
     ch[C.CH_TOW] = tow
+    ch[C.CH_LOAD_CAPACITY] = cmd[CMD_LOAD_CAPACITY]
     ch[C.CH_NTF_FRONT] = Fx[0] + Fx[1]
     ch[C.CH_NTF_REAR] = Fx[2] + Fx[3]
     ch[C.CH_INPUT_POWER] = chdt[dtk.CH_INPUT_POWER]

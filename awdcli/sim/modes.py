@@ -33,7 +33,7 @@ from awdcli.drivetrain.modes import project_speeds
 from awdcli.drivetrain.topology import N_SHAFTS
 from awdcli.sim.driver import DD_GEAR, LOAD_DONE, LOAD_HOLD_STARTED, driver_update, load_update
 from awdcli.sim.tables import table_hold
-from awdcli.sim.channels import CH_CLUTCH_CMD, CH_NTF_FRONT, CH_NTF_REAR, N_VEHICLE_CH
+from awdcli.sim.channels import CH_CLUTCH_CMD, CH_LOAD_CAPACITY, CH_NTF_FRONT, CH_NTF_REAR, N_VEHICLE_CH
 from awdcli.visco.unit import N_UNIT_STATE
 from awdcli.visco.unit import update_mode as unit_update_mode
 from awdcli.sim.model import (
@@ -177,7 +177,8 @@ def update_modes_into(t, x, dd, P, dx, ch, ev):
         flags |= FLAG_UNIT
         current = False
     if dd[DD_STOPPED] < 0.5:
-        act = load_update(t, dd, ev[EV_STOP] <= 0.0, ch[CH_NTF_FRONT] + ch[CH_NTF_REAR], P.drv)
+        act = load_update(t, dd, ev[EV_STOP] <= 0.0, ch[CH_NTF_FRONT] + ch[CH_NTF_REAR], ch[CH_LOAD_CAPACITY],
+                          P.drv)
         if act == LOAD_HOLD_STARTED:
             flags |= FLAG_LOAD
             current = False

@@ -83,7 +83,13 @@ class DrawbarPull(_SpeedHeld):
     speed_kmh: Positive = 15.0
     gear: Gear = 1
     towing_force_rate_N_per_s: Positive = Field(
-        100.0, description="growth rate of the load vehicle's braking capacity [N/s]"
+        200.0, description="growth rate of the load vehicle's braking capacity while the test vehicle keeps "
+        "its speed [N/s]"
+    )
+    inertia_limit: Positive = Field(
+        0.01, le=0.5, description="the capacity grows slower while the test vehicle decelerates and stops "
+        "growing where its inertia force m|a| reaches this fraction of the capacity [-] (half the 2 % of a "
+        "quasi-steady drawbar pull sample)"
     )
     initial_towing_force_N: NonNegative = Field(0.0, description="braking capacity when the ramp starts [N]")
     settle_time_s: NonNegative = Field(2.0, description="time at constant speed before the load is applied [s]")

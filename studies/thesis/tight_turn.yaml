@@ -5,10 +5,11 @@ description: >
   gear with the mean road-wheel angle ramped slowly from 0 to 28 deg (1 deg/s; 30 deg would
   turn the inner wheel beyond its 33 deg lock), on clay, loam and sand (tyres at 1 bar), for
   the locked centre O-L-O, the open centre O-O-O and the viscous coupling O-VC-O. The front
-  axle runs on a larger radius than the rear, so a locked centre forces the front shaft to
-  carry more and more of the torque: the bias torque grows with the steer and the rear shaft
-  torque reverses (torque_reversal_steer_deg), after which power circulates through the
-  axles (max_circulating_power_W). The open centre carries no bias; the coupling a small one.
+  wheels run on larger radii than the rear ones, so a locked centre holds them slower than
+  they would roll: they brake, the front shaft torque falls and reverses
+  (torque_reversal_steer_deg), the rear shaft carries the difference (bias_torque_Nm grows
+  with the steer) and power circulates through the axles (max_circulating_power_W). The open
+  centre carries no bias; the coupling a smaller one.
 base:
   vehicle: defender110
   soil: clay

@@ -196,7 +196,7 @@ def test_drawbar_maximum_only_at_quasi_steady_samples():
     ch["towing_force_N"] = fd - 2950.0 * ax
     ctx = MetricContext(mass_kg=2950.0, smooth_s=0.0)
     steady = traction.quasi_steady(ch, ctx)
-    assert steady[i < 0.4].all() and not steady[i > 0.6].any()
+    assert steady[i < 0.35].all() and not steady[i > 0.6].any()  # 1 s window: 0.05 of slip
     m = traction.traction_metrics(ch, ctx)
     k = int(np.argmin(np.abs(fd - m["max_drawbar_pull_N"])))
     assert abs(2950.0 * ax[k]) < 0.02 * fd[k] and m["inertia_ratio_at_max_drawbar_pull"] < 0.02

@@ -51,6 +51,10 @@ MIN_SPEED_MPS = 0.5
 QUASI_STEADY_TOLERANCE = 0.02
 #: Names of the efficiencies (eq. 6.29-6.32).
 EFFICIENCIES = ("transmission_efficiency", "slip_efficiency", "motion_efficiency", "tractive_efficiency")
+#: A quasi-steady sample satisfies the criterion over this window centred on it [s] (a
+#: state that oscillates, as a viscous coupling cycling in hump mode, passes the criterion
+#: at the turning points of its speed, where the pull may be at a peak).
+QUASI_STEADY_WINDOW_S = 1.0
 #: Bin width of the tabulated efficiency curve [N].
 CURVE_STEP_N = 250.0
 
@@ -103,12 +107,13 @@ def loaded_phase(ch: pd.DataFrame) -> np.ndarray:
     return np.ones(len(ch), dtype=bool)
 
 
-def quasi_steady(ch: pd.DataFrame, ctx: MetricContext, tolerance: float = QUASI_STEADY_TOLERANCE
-                 ) -> np.ndarray:
+def quasi_steady(ch: pd.DataFrame, ctx: MetricContext, tolerance: float = QUASI_STEADY_TOLERANCE,
+                 window_s: float = QUASI_STEADY_WINDOW_S) -> np.ndarray:
     """Quasi-steady samples of a drawbar pull test (module docstring).
 
     ``|m a_x| < tolerance |F_d|`` (both smoothed over ``ctx.smooth_s``), in the
-    test phase (:func:`loaded_phase`), at a forward speed above ``MIN_SPEED_MPS``.  A run
+    test phase (:func:`loaded_phase`), at a forward speed above ``MIN_SPEED_MPS``, throughout
+    ``window_s`` [s] centred on the sample (``QUASI_STEADY_WINDOW_S``, 1 s).  A run
     without a towing force (:func:`towed`; an acceleration, say) is no drawbar test: there
     every sample above ``MIN_SPEED_MPS`` counts.
     """
@@ -120,7 +125,12 @@ def quasi_steady(ch: pd.DataFrame, ctx: MetricContext, tolerance: float = QUASI_
     ma = inertia_force(ch, ctx)
     with np.errstate(invalid="ignore"):
         ok = np.abs(ma) < tolerance * np.abs(fd)
-    return ok & loaded_phase(ch) & moving
+    ok &= loaded_phase(ch) & moving
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+    n = int(round(window_s / dt)) if dt > 0 and window_s > 0 else 1
+    if n > 1:  # the criterion must hold over the whole window around the sample
+        ok = pd.Series(ok.astype(float)).rolling(n, center=True, min_periods=1).min().to_numpy() > 0.5
+    return ok
 
 
 def wheel_power(ch: pd.DataFrame) -> np.ndarray:

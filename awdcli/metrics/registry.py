@@ -65,13 +65,18 @@ def _m(name: str, pattern: str, unit: str, description: str) -> MetricInfo:
 
 _TRACTION = (
     _m("max_drawbar_pull_N", r"max_drawbar_pull_N", "N",
-       "largest drawbar pull (towing force the vehicle sustains, eq. 6.28), curve smoothed"),
+       "largest drawbar pull (towing force the vehicle sustains, eq. 6.28) over the quasi-steady "
+       "samples (|m a_x| below 2 % of the pull for 1 s), curve smoothed"),
     _m("slip_at_max_drawbar_pull", r"slip_at_max_drawbar_pull", "-",
        "vehicle slip (power-weighted wheel slip) at the largest drawbar pull"),
     _m("slip_{axle}_at_max_drawbar_pull", r"slip_(front|rear)_at_max_drawbar_pull", "-",
        "slip of the front or rear axle at the largest drawbar pull"),
     _m("speed_at_max_drawbar_pull_kmh", r"speed_at_max_drawbar_pull_kmh", "km/h",
        "vehicle speed at the largest drawbar pull"),
+    _m("inertia_ratio_at_max_drawbar_pull", r"inertia_ratio_at_max_drawbar_pull", "-",
+       "|m a_x| over the drawbar pull at its reported maximum (quasi-steady: below 0.02)"),
+    _m("peak_towing_force_N", r"peak_towing_force_N", "N",
+       "largest towing force of the load, quasi-steady or not"),
     _m("max_drawbar_power_W", r"max_drawbar_power_W", "W", "largest drawbar power (drawbar pull times speed)"),
     _m("max_net_tractive_force_{axle}_N", r"max_net_tractive_force_(front|rear)_N", "N",
        "largest net tractive force of the front or rear axle"),
@@ -90,6 +95,8 @@ _EFFICIENCY = (
        "motion efficiency at the largest tractive efficiency (eq. 6.32)"),
     _m("drawbar_pull_at_max_tractive_efficiency_N", r"drawbar_pull_at_max_tractive_efficiency_N", "N",
        "drawbar pull at the largest tractive efficiency"),
+    _m("{kind}_efficiency_at_{x}kN", rf"(transmission|slip|motion|tractive)_efficiency_at_{_NUM}kN", "-",
+       "transmission, slip, motion or tractive efficiency at a drawbar pull of x kN (2, 4, 6, 8 and any x named)"),
 )
 _ACCELERATION = (
     _m("time_to_{V}kmh_s", rf"time_to_{_NUM}kmh_s", "s",
@@ -104,7 +111,15 @@ _ACCELERATION = (
 _HANDLING = (
     _m("understeer_gradient_deg_per_g", r"understeer_gradient_deg_per_g", "deg/g",
        "slope of steer angle minus neutral steer angle against lateral acceleration over g, "
-       "0.05-0.3 g (positive: understeer)"),
+       "quasi-steady samples over 0.5-3 m/s^2 (positive: understeer)"),
+    _m("understeer_fit_{bound}_lateral_acc_mps2", r"understeer_fit_(min|max)_lateral_acc_mps2", "m/s^2",
+       "lowest and highest lateral acceleration of the samples the understeer gradient was fitted over"),
+    _m("max_steady_lateral_acc_mps2", r"max_steady_lateral_acc_mps2", "m/s^2",
+       "largest lateral acceleration of a quasi-steady sample (the quasi-steady lateral limit)"),
+    _m("sliding_onset_lateral_acc_mps2", r"sliding_onset_lateral_acc_mps2", "m/s^2",
+       "lateral acceleration at the onset of sliding (speed loss or slip-angle limit, the earlier)"),
+    _m("{cause}_lateral_acc_mps2", r"(speed_loss|slip_angle_limit)_lateral_acc_mps2", "m/s^2",
+       "lateral acceleration at which each cause of sliding first occurs"),
     _m("max_lateral_acceleration_mps2", r"max_lateral_acceleration_mps2", "m/s^2",
        "largest lateral acceleration up to the handling limit"),
 )
@@ -154,19 +169,25 @@ _DEVICES = (
        "first time the visco unit at pos is in hump mode (empty if it never humps)"),
     _m("wind_up_torque_Nm", r"wind_up_torque_Nm", "N m",
        "largest torque circulating between the propeller shafts: min(|T_front|, |T_rear|) when their signs differ"),
+    _m("bias_torque_Nm", r"bias_torque_Nm", "N m",
+       "largest-magnitude bias torque (T_rear - T_front) / 2 of the propeller shafts, with its sign"),
+    _m("max_circulating_power_W", r"max_circulating_power_W", "W",
+       "largest power flowing back through one axle: min(|P_front|, |P_rear|) when their signs differ"),
+    _m("torque_reversal_steer_deg", r"torque_reversal_steer_deg", "deg",
+       "mean road-wheel steer angle at which a propeller-shaft torque first reverses in a turn"),
 )
 
 GROUPS: dict[str, MetricGroup] = {
     g.name: g
     for g in (
         MetricGroup("traction", traction.traction_metrics, _TRACTION,
-                    "drawbar pull (eq. 6.28), slip at its maximum, drawbar power, axle and wheel forces"),
+                    "quasi-steady drawbar pull (eq. 6.28), slip at its maximum, drawbar power, axle and wheel forces"),
         MetricGroup("efficiency", traction.efficiency_metrics, _EFFICIENCY,
-                    "tractive efficiency and its factors (eq. 6.29-6.32)"),
+                    "tractive efficiency and its factors (eq. 6.29-6.32) at its maximum and at pull levels"),
         MetricGroup("acceleration", acceleration.acceleration_metrics, _ACCELERATION,
                     "time and distance to speeds, maximum speed and acceleration (per gear)"),
         MetricGroup("handling", handling.ramp_steer_metrics, _HANDLING,
-                    "understeer gradient against the neutral steer line, maximum lateral acceleration"),
+                    "quasi-steady understeer gradient and lateral limit, onset of sliding and its cause, maximum lateral acceleration"),
         MetricGroup("steady_state", handling.steady_state_metrics, _STEADY,
                     "yaw rate and lateral acceleration gains on steady plateaus"),
         MetricGroup("step_steer", handling.step_steer_metrics, _STEP,
@@ -174,7 +195,7 @@ GROUPS: dict[str, MetricGroup] = {
         MetricGroup("lane_change", handling.lane_change_metrics, _LANE,
                     "lane-change peaks, lateral offset, sideslip, yaw rate lag"),
         MetricGroup("devices", devices.device_metrics, _DEVICES,
-                    "device torque, temperatures, pressure, hump onset; driveline wind-up torque"),
+                    "device torque, temperatures, pressure, hump onset; bias torque, circulating power, wind-up"),
     )
 }
 
@@ -279,6 +300,15 @@ def _speeds_from(singles: Iterable[str]) -> list[float]:
     return out
 
 
+def _pull_levels_from(singles: Iterable[str]) -> list[float]:
+    out = []
+    for m in singles:
+        mt = re.fullmatch(rf"(?:transmission|slip|motion|tractive)_efficiency_at_({_NUM})kN", m)
+        if mt:
+            out.append(1000.0 * float(mt.group(1)))
+    return out
+
+
 def compute_metrics(ch: pd.DataFrame, ctx: MetricContext, request: MetricRequest
                     ) -> tuple[dict[str, float], list[str]]:
     """Evaluate ``request`` on the time history ``ch``.
@@ -289,6 +319,9 @@ def compute_metrics(ch: pd.DataFrame, ctx: MetricContext, request: MetricRequest
     extra = [v for v in _speeds_from(request.singles) if v not in ctx.speeds_kmh]
     if extra:
         ctx = replace(ctx, speeds_kmh=tuple(ctx.speeds_kmh) + tuple(extra))
+    levels = [v for v in _pull_levels_from(request.singles) if v not in ctx.pull_levels_N]
+    if levels:
+        ctx = replace(ctx, pull_levels_N=tuple(ctx.pull_levels_N) + tuple(dict.fromkeys(levels)))
     values: dict[str, float] = {}
     notes: list[str] = []
     for name in request.needed_groups():

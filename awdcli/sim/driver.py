@@ -7,14 +7,18 @@ right-hand side and :func:`driver_update` between integration steps (or at event
 * Continuous driver states (``N_DRIVER_STATE``, integrated with the vehicle):
   ``XD_INTEGRAL`` the PID integral of the speed error [m] and ``XD_FILTER`` the first-order
   filtered measured speed [m/s] from which the derivative term is taken (derivative on the
-  measurement, no set-point kick).
-* Discrete driver states (``N_DRIVER_DISC``, changed only by :func:`driver_update`):
+  measurement, no set-point kick); ``XD_LOAD`` the load vehicle's braking capacity [N] and
+  ``XD_LOAD_FILTER`` the first-order filtered vehicle speed [m/s] from which the load
+  controller reads the deceleration.
+* Discrete driver states (``N_DRIVER_DISC``, changed only by :func:`driver_update` and
+  :func:`load_update`):
   ``DD_GEAR`` the engaged gear (0 neutral, 1..5), ``DD_PHASE`` the shift phase
   (``PHASE_DRIVE``, ``PHASE_SHIFT`` clutch disengaged and throttle released while the gear is
   changed, ``PHASE_ENGAGE`` clutch re-engaged along a ramp), ``DD_PHASE_T0`` the start of the
   current phase [s], ``DD_NEXT_GEAR`` the gear being selected, ``DD_THROTTLE_T0`` the start of
   the last throttle re-application ramp [s], ``DD_ENGAGE_LEN`` the length of the current
-  clutch engagement ramp [s] (the launch from rest may be slower than a shift).
+  clutch engagement ramp [s] (the launch from rest may be slower than a shift), and the
+  load vehicle's hold states (below).
 
 Thesis 4.2.8 / 4.4.1: at full throttle the gearbox is shifted up when the engine reaches its
 maximum (governed) speed; during the shift the throttle is released and the clutch is
@@ -28,13 +32,29 @@ circumferential speed of the driven wheels (``omega * r``), used by the drawbar-
 that the vehicle slows down as the towing force grows and the wheels approach full slip.
 A negative controller output is applied as brake when ``brake_control`` is set.
 
-Clutch modulation (``anti_stall``): like a driver who slips the clutch rather than stall the
-engine, the clutch command is limited to ``(w_e - w_stall) / (w_bite - w_stall)`` (clipped to
-0..1) of the engine speed ``w_e``: from rest the engine revs up towards the bite speed and the
-clutch transmits the torque the engine can give there, so a standing start on soft soil
-neither stalls the engine nor locks the clutch at zero speed.  Above the bite speed the
-command is the programme's (a stuck clutch at cruise is unaffected as long as its reduced
-static capacity still carries the torque).  Custom time tables switch it off.
+Load vehicle (``load_vehicle``, the drawbar-pull test of 6.2.1, fig. 6.8): behind the test
+vehicle a load vehicle brakes with a capacity ``C`` (state ``XD_LOAD``) that is zero until
+``load_t0_s``, then starts at ``load_f0_N`` and grows slowly.  A brake can hold the test
+vehicle back but never drag it backwards: the towing force is the capacity while the test
+vehicle moves at or above ``crawl_speed_mps`` and falls linearly to zero at standstill below
+it (a regularised Coulomb brake), ``F_tow = C clip(V / V_crawl, 0, 1)``.  The capacity grows
+at ``load_rate_N_per_s`` while the test vehicle keeps its speed, and slower while it
+decelerates, like an operator who waits for the test vehicle to settle::
+
+    dC/dt = rate * clip(1 - m max(-a, 0) / (k C + F_0), 0, 1)
+
+with ``m`` the test vehicle's gross mass (``load_mass_kg``), ``a`` its acceleration filtered
+over ``LOAD_FILTER_S`` (state ``XD_LOAD_FILTER``), ``k = load_inertia_fraction`` and
+``F_0 = LOAD_INERTIA_FLOOR_N``: the load stops growing where the inertia force ``m |a|``
+reaches ``k C`` (1 % by default, half the 2 % of a quasi-steady drawbar-pull sample), so the
+pull-slip curve stays quasi-steady up to full slip, where the curve flattens and a constant
+ramp would make the vehicle decelerate ever faster.  When the driven wheels reach full slip
+the programme either ends or, with ``hold_s > 0``, holds the load for ``hold_s``
+(:func:`load_update`): at the capacity reached at full slip (``hold_fraction <= 0``; the
+vehicle stays at full slip, pulled down to the crawl) or at ``hold_fraction`` times the
+drawbar pull at full slip (read as the maximum of the pull-slip curve).  The discrete states
+``DD_LOAD_PHASE`` (``LOAD_RAMP``/``LOAD_HOLD``), ``DD_HOLD_T0`` [s] and ``DD_HOLD_F`` [N]
+carry the hold.
 """
 
 from __future__ import annotations
@@ -56,7 +76,9 @@ PHASE_ENGAGE = 2
 
 XD_INTEGRAL = 0
 XD_FILTER = 1
-N_DRIVER_STATE = 2
+XD_LOAD = 2
+XD_LOAD_FILTER = 3
+N_DRIVER_STATE = 4
 
 DD_GEAR = 0
 DD_PHASE = 1
@@ -64,7 +86,18 @@ DD_PHASE_T0 = 2
 DD_NEXT_GEAR = 3
 DD_THROTTLE_T0 = 4
 DD_ENGAGE_LEN = 5
-N_DRIVER_DISC = 6
+DD_LOAD_PHASE = 6
+DD_HOLD_T0 = 7
+DD_HOLD_F = 8
+N_DRIVER_DISC = 9
+
+LOAD_RAMP = 0
+LOAD_HOLD = 1
+
+#: Results of :func:`load_update`.
+LOAD_RUN = 0
+LOAD_HOLD_STARTED = 1
+LOAD_DONE = 2
 
 CMD_THROTTLE = 0
 CMD_BRAKE = 1
@@ -74,11 +107,18 @@ CMD_STEER = 4
 CMD_TOW = 5
 CMD_TARGET_SPEED = 6
 CMD_SPEED_MEAS = 7
-N_CMD = 8
+CMD_LOAD_CAPACITY = 8
+N_CMD = 9
 
 #: Tolerance on the up-shift speed [rad/s] (an event located at the shift point may land a
 #: rounding error below it).
 UPSHIFT_TOL_RADPS = 1e-6
+
+#: Time constant of the load controller's speed filter [s].
+LOAD_FILTER_S = 0.25
+#: Inertia force [N] the load controller tolerates at zero capacity (so that the small speed
+#: transients of the settle phase do not stop the load from growing).
+LOAD_INERTIA_FLOOR_N = 50.0
 
 #: Start time of "no ramp running" [s].
 NO_RAMP_T0 = -1.0e9
@@ -90,7 +130,9 @@ class DriverParams(NamedTuple):
     Tables are pairs of break-point arrays: times [s] and values.  ``steer`` values are the
     mean road-wheel angle [rad], ``tow`` the towing force at the hitch [N] (positive pulls
     backwards), ``throttle``/``brake``/``clutch`` fractions 0..1 (clutch 1 = engaged),
-    ``gear`` gear numbers (held), ``speed`` the target speed [m/s].
+    ``gear`` gear numbers (held), ``speed`` the target speed [m/s].  With ``load_vehicle``
+    the towing force comes from the load vehicle (module docstring) and the ``tow`` table is
+    not used.
     """
 
     steer_t: np.ndarray
@@ -123,6 +165,15 @@ class DriverParams(NamedTuple):
     anti_stall: bool  # the driver slips the clutch rather than stall the engine
     stall_speed_radps: float  # clutch fully open at or below this engine speed [rad/s]
     bite_speed_radps: float  # clutch command no longer limited above this engine speed [rad/s]
+    load_vehicle: bool = False  # the towing force is a load vehicle's brake (module docstring)
+    load_t0_s: float = 0.0  # the load is applied from this time [s]
+    load_f0_N: float = 0.0  # braking capacity when the load is applied [N]
+    load_rate_N_per_s: float = 100.0  # growth rate of the capacity while the vehicle keeps its speed [N/s]
+    load_inertia_fraction: float = 0.01  # the capacity stops growing at m |a| = this fraction of it [-]
+    load_mass_kg: float = 1.0  # gross mass of the test vehicle [kg]
+    crawl_speed_mps: float = 0.1  # the load's brake force fades to zero below this speed [m/s]
+    hold_s: float = 0.0  # hold the load this long at full slip (0: the test ends there) [s]
+    hold_fraction: float = 0.0  # held load / drawbar pull at full slip (<= 0: hold the capacity) [-]
 
 
 @numba.njit(cache=True)
@@ -213,9 +264,89 @@ def driver_commands(t, xd, dd, v_vehicle, v_wheel, engine_speed_radps, p, cmd, d
     cmd[CMD_CLUTCH] = _clip(clutch, 0.0, 1.0)
     cmd[CMD_GEAR] = gear
     cmd[CMD_STEER] = table_linear(t, p.steer_t, p.steer_v)
-    cmd[CMD_TOW] = table_linear(t, p.tow_t, p.tow_v)
+    cap = load_capacity(t, xd, dd, p)
+    cmd[CMD_TOW] = towing_force(t, xd, dd, v_vehicle, p)
+    cmd[CMD_LOAD_CAPACITY] = cap
+    dxd[XD_LOAD_FILTER] = (v_vehicle - xd[XD_LOAD_FILTER]) / LOAD_FILTER_S
+    dxd[XD_LOAD] = load_growth(t, xd, dd, v_vehicle, p)
     cmd[CMD_TARGET_SPEED] = target
     cmd[CMD_SPEED_MEAS] = v_meas
+
+
+@numba.njit(cache=True)
+def load_capacity(t, xd, dd, p):
+    """The load vehicle's braking capacity [N] at time ``t`` (0 without a load vehicle)."""
+    if not p.load_vehicle or t < p.load_t0_s:
+        return 0.0
+    if int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+        return dd[DD_HOLD_F]
+    return max(xd[XD_LOAD], 0.0)
+
+
+@numba.njit(cache=True)
+def load_growth(t, xd, dd, v_vehicle, p):
+    """Growth rate of the braking capacity [N/s] (module docstring); 0 before the load is
+    applied, during a hold and without a load vehicle."""
+    if not p.load_vehicle or t < p.load_t0_s or int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+        return 0.0
+    decel = max(-(v_vehicle - xd[XD_LOAD_FILTER]) / LOAD_FILTER_S, 0.0)
+    allowed = p.load_inertia_fraction * max(xd[XD_LOAD], 0.0) + LOAD_INERTIA_FLOOR_N
+    return p.load_rate_N_per_s * _clip(1.0 - p.load_mass_kg * decel / allowed, 0.0, 1.0)
+
+
+@numba.njit(cache=True)
+def towing_force(t, xd, dd, v_vehicle, p):
+    """Towing force at the hitch [N] (positive pulls backwards).
+
+    Without a load vehicle the ``tow`` table; with one the braking capacity limited to what
+    holds the vehicle at a crawl, ``C clip(V / V_crawl, 0, 1)`` (module docstring): never
+    negative, and zero at standstill, so the load cannot drive the vehicle backwards.
+    """
+    if not p.load_vehicle:
+        return table_linear(t, p.tow_t, p.tow_v)
+    return load_capacity(t, xd, dd, p) * _clip(v_vehicle / p.crawl_speed_mps, 0.0, 1.0)
+
+
+@numba.njit(cache=True)
+def load_update(t, dd, full_slip, pull_N, capacity_N, p):
+    """Advance the load vehicle's programme at time ``t`` (called between steps).
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    dd : ndarray (N_DRIVER_DISC,)
+        Discrete driver states (the hold states are changed in place).
+    full_slip : bool
+        The manoeuvre's stop condition holds (full slip of the driven wheels).
+    pull_N : float
+        Drawbar pull at ``t`` [N] (the held load of ``hold_fraction``).
+    capacity_N : float
+        Braking capacity at ``t`` [N] (the held load without ``hold_fraction``).
+    p : DriverParams
+
+    Returns
+    -------
+    int
+        ``LOAD_RUN`` (go on), ``LOAD_HOLD_STARTED`` (the hold began: the towing force may
+        have changed) or ``LOAD_DONE`` (the test is over: full slip without a hold, or the
+        hold has lasted ``hold_s``).
+    """
+    if not p.load_vehicle or p.hold_s <= 0.0:
+        return LOAD_DONE if full_slip else LOAD_RUN
+    if int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+        if t >= dd[DD_HOLD_T0] + p.hold_s - 1e-9:
+            return LOAD_DONE
+        return LOAD_RUN
+    if not full_slip:
+        return LOAD_RUN
+    dd[DD_LOAD_PHASE] = LOAD_HOLD
+    dd[DD_HOLD_T0] = t
+    if p.hold_fraction > 0.0:
+        dd[DD_HOLD_F] = p.hold_fraction * max(pull_N, 0.0)
+    else:
+        dd[DD_HOLD_F] = capacity_N
+    return LOAD_HOLD_STARTED
 
 
 @numba.njit(cache=True)
@@ -238,13 +369,16 @@ def driver_event(t, dd, engine_speed_radps, p):
 
 @numba.njit(cache=True)
 def driver_next_time(dd, p):
-    """Time [s] at which the current shift phase ends (``inf`` when none runs)."""
+    """Time [s] at which the current shift phase or load hold ends (``inf`` when none runs)."""
     phase = int(dd[DD_PHASE])
+    t_next = np.inf
     if phase == PHASE_SHIFT:
-        return dd[DD_PHASE_T0] + p.shift_time_s
-    if phase == PHASE_ENGAGE:
-        return dd[DD_PHASE_T0] + dd[DD_ENGAGE_LEN]
-    return np.inf
+        t_next = dd[DD_PHASE_T0] + p.shift_time_s
+    elif phase == PHASE_ENGAGE:
+        t_next = dd[DD_PHASE_T0] + dd[DD_ENGAGE_LEN]
+    if p.load_vehicle and int(dd[DD_LOAD_PHASE]) == LOAD_HOLD:
+        t_next = min(t_next, dd[DD_HOLD_T0] + p.hold_s)
+    return t_next
 
 
 @numba.njit(cache=True)
@@ -320,6 +454,8 @@ def initial_driver_state(
     """
     xd = np.zeros(N_DRIVER_STATE)
     xd[XD_FILTER] = v0_mps
+    xd[XD_LOAD] = p.load_f0_N
+    xd[XD_LOAD_FILTER] = v0_mps
     if p.speed_mode != SPEED_OPEN and p.ki > 0.0:
         xd[XD_INTEGRAL] = throttle0 / p.ki
     dd = np.zeros(N_DRIVER_DISC)
@@ -327,6 +463,8 @@ def initial_driver_state(
     dd[DD_NEXT_GEAR] = float(gear)
     dd[DD_PHASE_T0] = t0
     dd[DD_ENGAGE_LEN] = launch_engage_s if launch else p.engage_time_s
+    dd[DD_LOAD_PHASE] = LOAD_RAMP
+    dd[DD_HOLD_T0] = NO_RAMP_T0
     if launch:
         dd[DD_PHASE] = PHASE_ENGAGE
         dd[DD_THROTTLE_T0] = t0

@@ -13,7 +13,8 @@ State vector ``x`` (offsets are module constants)::
 
     [0:20)          chassis state (awdcli.vehicle.chassis layout)
     IX_TRAVEL       distance travelled by the CG [m]
-    IX_DRIVER..+2   driver states (PID integral [m], filtered speed [m/s])
+    IX_DRIVER..+4   driver states (PID integral [m], filtered speed [m/s], load capacity [N],
+                    filtered vehicle speed of the load controller [m/s])
     IX_DT..         drivetrain state (wheel and driveline speeds, shaft twists, unit states)
 
 Discrete state ``dd`` (float64): the driver's discrete states (``awdcli.sim.driver``,
@@ -59,6 +60,7 @@ from awdcli.drivetrain import kernel as dtk
 from awdcli.sim.driver import (
     CMD_BRAKE,
     CMD_CLUTCH,
+    CMD_LOAD_CAPACITY,
     CMD_STEER,
     CMD_TARGET_SPEED,
     CMD_THROTTLE,
@@ -105,7 +107,7 @@ STOP_SPEED_SCALE = 1.0
 # event values filled by the right-hand side
 EV_UPSHIFT = 0  # engine speed - up-shift speed [rad/s] (drive phase) else -1
 EV_CLUTCH = 1  # slipping: clutch slip speed [rad/s]; stuck: static margin [N m]
-EV_STOP = 2  # stop condition: min(stop slip - mean driven slip [-], forward speed / 1 m/s) (> 0 while running)
+EV_STOP = 2  # stop condition: min(stop slip - mean driven slip [-], (forward speed - crawl) / 1 m/s) (> 0 while running)
 N_EV = 3
 
 MULTIPASS_RAMP_M = 0.5
@@ -335,6 +337,7 @@ def rhs(t, x, dd, P, dx, ch, ev):
     ch[C.CH_GEAR] = gear
     ch[C.CH_CLUTCH_LOCKED] = 1.0 if locked else 0.0
     ch[C.CH_TOW] = tow
+    ch[C.CH_LOAD_CAPACITY] = cmd[CMD_LOAD_CAPACITY]
     ch[C.CH_NTF_FRONT] = Fx[0] + Fx[1]
     ch[C.CH_NTF_REAR] = Fx[2] + Fx[3]
     ch[C.CH_INPUT_POWER] = chdt[dtk.CH_INPUT_POWER]
@@ -371,9 +374,11 @@ def rhs(t, x, dd, P, dx, ch, ev):
                 sl += tyre_out[i, T.SLIP]
         if nd > 0.0:
             ev[EV_STOP] = P.stop_slip - sl / nd
-        # the towing force has pulled the vehicle to a standstill (one axle spinning at full
-        # slip while the other rolls keeps the mean below stop_slip): the test is over too
-        ev[EV_STOP] = min(ev[EV_STOP], uu / STOP_SPEED_SCALE)
+        # the towing force has pulled the vehicle to a standstill, or a load vehicle has
+        # pulled it down to its crawl (one axle spinning at full slip while the other rolls
+        # keeps the mean below stop_slip): full slip is reached too
+        crawl = P.drv.crawl_speed_mps if P.drv.load_vehicle else 0.0
+        ev[EV_STOP] = min(ev[EV_STOP], (uu - crawl) / STOP_SPEED_SCALE)
 
 
 @numba.njit(cache=True)

@@ -26,7 +26,8 @@ def test_every_registered_metric_has_a_unit_and_a_description():
         assert m.description.strip() and len(m.description) > 10, m.name
         assert m.unit.strip(), m.name
         example = m.name.replace("{V}", "50").replace("{G}", "2").replace("{pos}", "centre") \
-            .replace("{axle}", "front").replace("{wheel}", "FL")
+            .replace("{axle}", "front").replace("{wheel}", "FL").replace("{x}", "4") \
+            .replace("{kind}", "motion").replace("{bound}", "min").replace("{cause}", "speed_loss")
         assert re.fullmatch(m.pattern, example), f"{m.name}: its pattern does not match its own name"
         assert unit_of(example) == m.unit, f"{m.name}: unit {m.unit!r} but the name says {unit_of(example)!r}"
 

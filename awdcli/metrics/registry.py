@@ -26,8 +26,10 @@ class MetricInfo:
     """One metric (or a family of metrics named by a template) as users see it.
 
     ``name`` is the name as written in a study, with ``{V}`` (a speed in km/h), ``{G}`` (a
-    gear), ``{pos}`` (a device position: ``centre``, ``front``, ``rear``), ``{axle}`` or
-    ``{wheel}`` where the family varies; ``pattern`` the regular expression of every name it
+    gear), ``{pos}`` (a device position: ``centre``, ``front``, ``rear``), ``{axle}``,
+    ``{wheel}``, ``{x}`` (a drawbar pull in kN), ``{kind}`` (an efficiency: transmission,
+    slip, motion, tractive), ``{bound}`` (min, max) or ``{cause}`` (a cause of sliding) where
+    the family varies; ``pattern`` the regular expression of every name it
     stands for; ``unit`` its unit (``-`` when dimensionless), which the name's suffix states.
     """
 

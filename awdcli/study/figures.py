@@ -416,14 +416,11 @@ def render_all(run, summary: pd.DataFrame, ratings: pd.DataFrame, rating_specs: 
                 if ftype == "tractive_efficiency":  # the curves as a table beside the figure
                     table = efficiency_table(df, load, contexts)
                     if len(table):
-                        written.append(write_table(table, run.figures / name.replace(".png", ".csv")))
+                        written.append(write_table(table, (run.figures / name).with_suffix(".csv")))
         except Exception as exc:  # a figure must not lose the results already written
             errors.append(f"figure {spec.get('type')}: {type(exc).__name__}: {exc}")
     keep = {p.resolve() for p in written}
-    for old in [p for p in run.figures.iterdir() if p.suffix in FIGURE_SUFFIXES]:
-
-
-    for old in [*run.figures.glob("*.png"), *run.figures.glob("*.csv")]:
+    for old in [p for p in run.figures.iterdir() if p.suffix in (*FIGURE_SUFFIXES, ".csv")]:
         if old.resolve() not in keep:
             old.unlink()  # a figure of an earlier run of this directory, no longer valid
     return written, errors

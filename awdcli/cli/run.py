@@ -18,7 +18,9 @@ HELP = (
     "content hash of each case's resolved inputs: running again only computes changed or "
     "missing cases (--force recomputes all); an interrupted run resumes where it stopped.\n\n"
     "Writes OUT/summary.csv and .parquet, OUT/ratings.csv, "
-    "OUT/cases/<id>/timeseries.parquet, OUT/figures/ and OUT/study.resolved.yaml. Exit code "
+    "OUT/cases/<id>/timeseries.parquet, OUT/figures/ and OUT/study.resolved.yaml. A study "
+    "with a sample block also writes OUT/uncertainty.csv, go.csv, robustness.csv and "
+    "sensitivity.csv (docs/uncertainty.md). Exit code "
     "0 when every case succeeded, 1 when some failed (each recorded with its reason), 2 for "
     "invalid input.\n\n"
     "Example: awdcli run studies/quickstart.yaml --out runs/quickstart --jobs 2"
@@ -52,9 +54,9 @@ def register(app: typer.Typer) -> None:
         no_figures: bool = typer.Option(False, "--no-figures", help="Skip the figures."),
         quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display."),
     ) -> None:
+        from awdcli.sample.plan import prepare_file, write_plan
         from awdcli.study.engine import run_study
         from awdcli.study.executors import make_executor
-        from awdcli.study.load import prepare_study_file
         from awdcli.study.runner import load_runner
 
         if fmt not in ("text", "json"):
@@ -66,10 +68,19 @@ def register(app: typer.Typer) -> None:
         if executor != "dask" and scheduler:
             raise InputError("--scheduler needs --executor dask", "<command line>", "--scheduler")
         load_runner(runner)  # fail early on a bad --runner
-        prepared = prepare_study_file(study, runner=runner, output_format=output_format)
+        prepared, plan = prepare_file(study, runner=runner, output_format=output_format)
         out_dir = out or _default_out(study)
         ex = make_executor(executor, jobs, scheduler)
+        if plan is not None:
+            write_plan(prepared, plan, out_dir)
         res = run_study(prepared, out_dir, ex, force=force, progress=not quiet, figures=not no_figures)
+        if plan is not None:
+            from awdcli.sample.outputs import evaluate
+
+            sampled = evaluate(res.out, figures=not no_figures)
+            res.figures += sampled.figures
+            for msg in sampled.errors:
+                typer.echo(f"warning: {msg}", err=True)
         counts = {"cases": len(res.summary), "ok": int((res.summary["status"] == "ok").sum()),
                   "failed": res.failed, "computed": res.computed, "cached": res.cached}
         if fmt == "json":

@@ -68,3 +68,41 @@ def apply_overrides(data: dict, overrides: Mapping[str, Any] | None, file: objec
     for path, value in overrides.items():
         set_path(data, str(path), value, file=file)
     return data
+
+
+def get_path(node: Any, path: str) -> Any:
+    """The value at dotted ``path`` in a validated model or nested dicts/lists.
+
+    Model attributes count only when they are declared fields (not computed ones), so a path
+    that reads here can also be set as an override.
+
+    Raises
+    ------
+    KeyError
+        Naming the first segment that does not exist.
+    """
+    parts = path.split(".")
+    for i, seg in enumerate(parts):
+        here = ".".join(parts[: i + 1])
+        if isinstance(node, dict):
+            if seg not in node:
+                raise KeyError(here)
+            node = node[seg]
+        elif isinstance(node, list):
+            try:
+                node = node[int(seg)]
+            except (ValueError, IndexError):
+                raise KeyError(here) from None
+        elif hasattr(type(node), "model_fields") and seg in type(node).model_fields:
+            node = getattr(node, seg)
+        else:
+            raise KeyError(here)
+    return node
+
+
+def paths_overlap(a: str, b: str) -> bool:
+    """True when dotted paths ``a`` and ``b`` are equal or one contains the other
+    (``soil`` and ``soil.n``), segment by segment."""
+    pa, pb = a.split("."), b.split(".")
+    n = min(len(pa), len(pb))
+    return pa[:n] == pb[:n]

@@ -57,3 +57,59 @@ def per_m_power_to_per_cm_power(value: float, power: float) -> float:
         Modulus [N/cm^power].
     """
     return value / 100.0**power
+
+
+#: Units a value may be written in: name -> (dimension, factor to SI).
+UNITS: dict[str, tuple[str, float]] = {
+    "m": ("length", 1.0), "cm": ("length", CM), "mm": ("length", MM),
+    "Pa": ("pressure", 1.0), "kPa": ("pressure", 1.0e3), "MPa": ("pressure", 1.0e6),
+    "bar": ("pressure", BAR), "N/cm^2": ("pressure", N_PER_CM2),
+    "N/m^3": ("stiffness", 1.0), "kN/m^3": ("stiffness", 1.0e3), "MN/m^3": ("stiffness", 1.0e6),
+    "N/cm^3": ("stiffness", N_PER_CM3),
+    "rad": ("angle", 1.0), "deg": ("angle", DEG),
+    "kg": ("mass", 1.0), "t": ("mass", 1000.0),
+    "N": ("force", 1.0), "kN": ("force", 1.0e3),
+    "m/s": ("speed", 1.0), "km/h": ("speed", KMH),
+    "kg/m^3": ("density", 1.0), "g/cm^3": ("density", G_PER_CM3),
+    "-": ("ratio", 1.0), "%": ("ratio", 0.01),
+}
+
+#: Field-name suffixes and the unit they declare (longest suffixes first).
+FIELD_SUFFIX_UNITS: tuple[tuple[str, str], ...] = (
+    ("_g_per_cm3", "g/cm^3"), ("_N_per_cm2", "N/cm^2"), ("_N_per_cm3", "N/cm^3"),
+    ("_kmh", "km/h"), ("_mps", "m/s"), ("_kPa", "kPa"), ("_bar", "bar"), ("_Pa", "Pa"),
+    ("_deg", "deg"), ("_rad", "rad"), ("_mm", "mm"), ("_cm", "cm"), ("_kg", "kg"),
+    ("_pct", "%"), ("_kN", "kN"), ("_N", "N"), ("_m", "m"),
+)
+
+
+def field_unit(name: str) -> str | None:
+    """The unit a field declares by its name (``'cohesion_N_per_cm2' -> 'N/cm^2'``), or None.
+
+    Parameters
+    ----------
+    name : str
+        Field name or dotted path (its last segment counts).
+    """
+    last = name.rsplit(".", 1)[-1]
+    for suffix, unit in FIELD_SUFFIX_UNITS:
+        if last.endswith(suffix):
+            return unit
+    return None
+
+
+def convert(value: float, from_unit: str, to_unit: str) -> float:
+    """``value`` [from_unit] expressed in ``to_unit``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown unit or units of different dimensions.
+    """
+    for u in (from_unit, to_unit):
+        if u not in UNITS:
+            raise ValueError(f"unknown unit {u!r} (known: {', '.join(UNITS)})")
+    (dim_a, fa), (dim_b, fb) = UNITS[from_unit], UNITS[to_unit]
+    if dim_a != dim_b:
+        raise ValueError(f"cannot convert {from_unit} ({dim_a}) to {to_unit} ({dim_b})")
+    return value * fa / fb

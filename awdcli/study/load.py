@@ -77,7 +77,13 @@ def prepare_study_file(path: str | Path, runner: Runner = DEFAULT_RUNNER,
     awdcli.errors.InputError
         For any bad input, naming the file and the field (and the case).
     """
-    study = load_study_or_case(path)
+    return prepare_study(load_study_or_case(path), runner, output_format)
+
+
+def prepare_study(study: StudyConfig, runner: Runner = DEFAULT_RUNNER,
+                  output_format: Optional[str] = None) -> PreparedStudy:
+    """Prepare every case of a loaded study (its matrix; a ``sample`` block is
+    :mod:`awdcli.sample`'s to expand)."""
     spec = spec_from_config(study)
     if output_format:
         from dataclasses import replace

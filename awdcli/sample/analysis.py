@@ -106,7 +106,8 @@ def _matches(cell: Mapping, selector: Mapping) -> bool:
 def robustness_table(data: pd.DataFrame, cell_keys: Sequence[str], entries: Sequence[Mapping]) -> pd.DataFrame:
     """Rating of every cell against the reference cell of its group, design row by design row.
 
-    The group of a cell is its values of the matrix keys the reference does not select.  Both
+    The group of a cell is its values of the entry's ``group_by`` keys (default: the matrix
+    keys the reference does not select).  Both
     cells share each design row (the same parameter values), so the rating
     ``100 * value / reference value`` and the event "beats the reference" are evaluated pair
     by pair; ``p_beats`` is the fraction of pairs where the cell is better (strictly).
@@ -114,7 +115,7 @@ def robustness_table(data: pd.DataFrame, cell_keys: Sequence[str], entries: Sequ
     rows = []
     for e in entries:
         metric, ref, better = e["metric"], dict(e["reference"]), e.get("better", "higher")
-        group_keys = [k for k in cell_keys if k not in ref]
+        group_keys = list(e.get("group_by", [k for k in cell_keys if k not in ref]))
         all_cells = cells(data, cell_keys)
         for cell, df in all_cells:
             ref_df = next((d for c, d in all_cells if _matches(c, ref)

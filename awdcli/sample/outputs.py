@@ -100,7 +100,7 @@ def evaluate(run_dir: str | Path, figures: bool = True) -> SampleReport:
 
 def _render(root: Path, plan: dict, data: pd.DataFrame, tables: dict[str, pd.DataFrame],
             study: str) -> tuple[list[Path], list[str]]:
-    keys = list(plan["cell_keys"])
+    keys = list(plan.get("label_keys") or plan["cell_keys"])
     out, errors = [], []
     (root / "figures").mkdir(parents=True, exist_ok=True)
     weight = data["weight_N"].astype(float)

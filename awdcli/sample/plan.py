@@ -50,6 +50,7 @@ class SamplePlan:
     values: np.ndarray  # (rows, D): field units, or factors of relative parameters
     cell_keys: list[str]
     headline: Optional[str]
+    zip: list[list[str]] = field(default_factory=list)
     robustness: list[dict[str, Any]] = field(default_factory=list)
     figures: list[dict[str, Any]] = field(default_factory=list)
     file: str = "<study>"
@@ -57,6 +58,23 @@ class SamplePlan:
     @property
     def rows(self) -> int:
         return int(self.values.shape[0])
+
+    def partners(self, keys) -> set[str]:
+        """``keys`` and every matrix key zipped with one of them."""
+        out = set(keys)
+        for group in self.zip:
+            if out & set(group):
+                out |= set(group)
+        return out
+
+    def label_keys(self) -> list[str]:
+        """Matrix keys that name a cell in charts: a zip group by its first key."""
+        out = []
+        for k in self.cell_keys:
+            group = next((g for g in self.zip if k in g), None)
+            if group is None or group[0] == k:
+                out.append(k)
+        return out
 
     def document(self) -> dict[str, Any]:
         """The content of ``sample.resolved.yaml`` (what the evaluation and ``report`` read)."""
@@ -70,7 +88,8 @@ class SamplePlan:
             "design": c.design, "n": c.n, "seed": c.seed, "second_order": c.second_order,
             "rows_per_cell": self.rows, "parameters": params, "names": list(self.names),
             "correlation": [e.model_dump(mode="json") for e in c.correlation],
-            "cell_keys": list(self.cell_keys), "go": list(c.go), "headline": self.headline,
+            "cell_keys": list(self.cell_keys), "label_keys": self.label_keys(),
+            "go": list(c.go), "headline": self.headline,
             "robustness": self.robustness, "figures": self.figures,
         }
 
@@ -119,19 +138,25 @@ def _check_metric(metric: str, file: str, where: str) -> None:
         raise InputError(str(exc), file, where) from None
 
 
-def _robustness(cfg: SampleConfig, prepared: PreparedStudy, cell_keys: list[str], file: str) -> list[dict]:
+def _robustness(cfg: SampleConfig, prepared: PreparedStudy, plan: "SamplePlan", file: str) -> list[dict]:
+    """Robustness entries with their groups: the matrix keys neither the reference selects
+    nor are zipped with one it selects."""
+    cell_keys = plan.cell_keys
     if cfg.robustness:
-        out = []
+        entries = []
         for i, r in enumerate(cfg.robustness):
             bad = [k for k in r.reference if k not in cell_keys]
             if bad:
                 raise InputError(f"{bad[0]!r} is not a matrix key", file, f"sample.robustness[{i}].reference")
             _check_metric(r.metric, file, f"sample.robustness[{i}].metric")
-            out.append({"metric": r.metric, "reference": dict(r.reference), "better": r.better})
-        return out
-    return [{"metric": r["metric"], "reference": dict(r["reference"]), "better": "higher"}
-            for r in prepared.ratings if isinstance(r["reference"], dict)
-            and all(k in cell_keys for k in r["reference"])]
+            entries.append({"metric": r.metric, "reference": dict(r.reference), "better": r.better})
+    else:
+        entries = [{"metric": r["metric"], "reference": dict(r["reference"]), "better": "higher"}
+                   for r in prepared.ratings if isinstance(r["reference"], dict)
+                   and all(k in cell_keys for k in r["reference"])]
+    for e in entries:
+        e["group_by"] = [k for k in cell_keys if k not in plan.partners(e["reference"])]
+    return entries
 
 
 def _figures(cfg: SampleConfig, plan: SamplePlan, file: str) -> list[dict]:
@@ -204,6 +229,12 @@ def prepare_sampled(study: StudyConfig, runner: Runner = DEFAULT_RUNNER,
     file = spec.file or "<study>"
     if output_format:
         spec = replace(spec, output_format=output_format)
+    if cfg.design == "saltelli":
+        try:
+            import SALib  # noqa: F401
+        except ImportError:
+            raise InputError("the saltelli design needs SALib (pip install 'awdcli[sample]')", file,
+                             "sample.design") from None
     _check_paths(cfg, study, file)
     names = list(cfg.parameters)
     u = unit_points(cfg)
@@ -256,8 +287,8 @@ def prepare_sampled(study: StudyConfig, runner: Runner = DEFAULT_RUNNER,
 
     prepared = prepare(sampled_spec, resolve, context_from_case, runner)
     mtypes = {c.manoeuvre_type for c in prepared.cases}
-    plan = SamplePlan(cfg, names, values, cell_keys, headline=None, file=file)
-    plan.robustness = _robustness(cfg, prepared, cell_keys, file)
+    plan = SamplePlan(cfg, names, values, cell_keys, headline=None, zip=[list(z) for z in spec.zip], file=file)
+    plan.robustness = _robustness(cfg, prepared, plan, file)
     if plan.robustness:
         plan.headline = plan.robustness[0]["metric"]
     elif cfg.go:

@@ -183,3 +183,41 @@ def test_rank_correlation_sign_and_kernel_map_of_a_step():
     assert rho[0] > 0.8 and abs(rho[1]) < 0.15
     X, Y, Z = kernel_map(x[:, 0], x[:, 1], z)
     assert Z[:, X[0] < 0.3].max() < 0.2 and Z[:, X[0] > 0.7].min() > 0.8
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.floats(-1e6, 0.0, allow_nan=False))
+def test_any_non_positive_spread_or_median_is_rejected_with_its_field(v):
+    from awdcli.config.validation import validate
+    from awdcli.errors import InputError
+
+    for spec, field in (({"dist": "normal", "mean": 1.0, "std": v}, "std"),
+                        ({"dist": "truncnormal", "mean": 1.0, "std": v, "low": 0.0}, "std"),
+                        ({"dist": "lognormal", "median": v, "cv": 0.1}, "median"),
+                        ({"dist": "lognormal", "median": 1.0, "cv": v}, "cv")):
+        with pytest.raises(InputError) as e:
+            validate(SampleConfig, {"n": 4, "parameters": {"soil.n": spec}}, file="s.yaml", prefix="sample")
+        assert e.value.field == f"sample.parameters.soil.n.{field}"
+
+
+@pytest.mark.parametrize("doc, field, problem", [
+    ({"design": "sobol", "n": 10}, "sample.n", "the sobol design needs a power-of-two sample count (e.g. 8 or 16), got 10"),
+    ({"design": "saltelli", "n": 8, "correlation": [{"between": ["soil.n", "soil.c"], "rho": 0.5}]},
+     "sample.correlation", "Sobol' indices (design saltelli) need independent parameters"),
+    ({"n": 8, "correlation": [{"between": ["soil.n", "soil.x"], "rho": 0.5}]}, "sample.correlation",
+     "entry 0: 'soil.x' is not a sampled parameter"),
+    ({"n": 8, "go": ["max_drawbar_pull_N = 3"]}, "sample.go.0", "is not 'metric OP number'"),
+    ({"n": 8, "parameters": {"soil.n": {"dist": "uniform", "low": 1.0, "high": 1.0}}}, "sample.parameters.soil.n",
+     "high (1) must be > low (1)"),
+    ({"n": 8, "parameters": {"soil.n": {"dist": "normal", "mean": 1.0, "std": 0.1, "low": 0.0}}},
+     "sample.parameters.soil.n", "'low' is not a parameter of a normal distribution"),
+])
+def test_bad_designs_name_their_field(doc, field, problem):
+    from awdcli.config.validation import validate
+    from awdcli.errors import InputError
+
+    full = {"parameters": {"soil.n": {"dist": "normal", "mean": 0.5, "std": 0.05},
+                           "soil.c": {"dist": "uniform", "low": 1.0, "high": 2.0}}, **doc}
+    with pytest.raises(InputError) as e:
+        validate(SampleConfig, full, file="s.yaml", prefix="sample")
+    assert e.value.field == field and problem in e.value.problem, e.value.one_line()

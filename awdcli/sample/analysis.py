@@ -19,6 +19,7 @@ from scipy import stats
 
 from awdcli.config.schemas.sample import parse_criterion
 
+#: Matrix key holding the design row of a sampled case.
 SAMPLE_KEY = "sample"
 OPS = {">": operator.gt, ">=": operator.ge, "<": operator.lt, "<=": operator.le}
 #: Percentiles reported for every metric [%].
@@ -210,13 +211,14 @@ def sensitivity_table(data: pd.DataFrame, cell_keys: Sequence[str], metrics: Seq
     return pd.DataFrame(rows, columns=cols)
 
 
-def kernel_map(x: np.ndarray, y: np.ndarray, z: np.ndarray, nx: int = 41, ny: int = 41
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def kernel_map(x: np.ndarray, y: np.ndarray, z: np.ndarray, nx: int = 41, ny: int = 41,
+               sparse: float = 0.02) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``E[z | x, y]`` on a grid over the range of the points (Nadaraya-Watson, Gaussian kernel).
 
     The bandwidth in each coordinate is Scott's rule for two dimensions, ``sigma n^(-1/6)``;
     every other sampled parameter is averaged out, so with ``z`` a pass indicator the map is
-    the probability of passing at given ``x`` and ``y``.
+    the probability of passing at given ``x`` and ``y``.  Grid points whose kernel weight is
+    below ``sparse`` times the largest (no samples near) are NaN.
 
     Returns
     -------
@@ -231,5 +233,7 @@ def kernel_map(x: np.ndarray, y: np.ndarray, z: np.ndarray, nx: int = 41, ny: in
     hx = max(float(np.std(x)), 1e-300) * n ** (-1.0 / 6.0)
     hy = max(float(np.std(y)), 1e-300) * n ** (-1.0 / 6.0)
     w = np.exp(-0.5 * (((X[..., None] - x) / hx) ** 2 + ((Y[..., None] - y) / hy) ** 2))
-    Z = (w * z).sum(axis=-1) / np.maximum(w.sum(axis=-1), 1e-300)
+    density = w.sum(axis=-1)
+    Z = (w * z).sum(axis=-1) / np.maximum(density, 1e-300)
+    Z[density < sparse * density.max()] = np.nan  # no samples near: no estimate
     return X, Y, Z

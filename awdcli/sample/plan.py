@@ -25,14 +25,13 @@ from awdcli.config.units import GRAVITY, field_unit
 from awdcli.errors import InputError
 from awdcli.metrics.registry import group_of
 from awdcli.outputs import write_table, write_text
-from awdcli.sample.design import rows_per_cell, unit_points
+from awdcli.sample.analysis import SAMPLE_KEY
+from awdcli.sample.design import unit_points
 from awdcli.sample.distributions import quantile, to_field_unit
 from awdcli.study.load import context_from_case, load_study_or_case, prepare_study, spec_from_config
 from awdcli.study.runner import DEFAULT_RUNNER, Runner
 from awdcli.study.spec import CASE_FIELDS, HEADLINE_METRIC, PreparedStudy, prepare
 
-#: Matrix key holding the design row of a sampled case.
-SAMPLE_KEY = "sample"
 #: The resolved sample block in a run directory.
 PLAN_FILE = "sample.resolved.yaml"
 #: Parameter values of every sampled case.

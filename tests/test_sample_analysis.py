@@ -131,6 +131,14 @@ def test_copula_correlation_gives_the_rank_correlation_of_the_normal_scores():
     assert abs(np.median(x[:, 0]) - 1.0) < 0.05  # marginals unchanged
 
 
+def test_field_units_from_names():
+    from awdcli.config.units import field_unit
+
+    assert field_unit("soil.cohesion_N_per_cm2") == "N/cm^2" and field_unit("vehicle.mass.gross_mass_kg") == "kg"
+    assert field_unit("vehicle.tyre.inflation_pressure_front_bar") == "bar"
+    assert field_unit("soil.damping_Ns_per_m") is None and field_unit("soil.kc_N_per_cm_n1") is None
+
+
 def test_units_convert_to_the_unit_of_the_field_name():
     d = Distribution.model_validate({"dist": "normal", "mean": 23.0, "std": 3.5, "unit": "kPa"})
     np.testing.assert_allclose(to_field_unit(np.array([23.0]), d, "soil.cohesion_N_per_cm2"), [2.3])

@@ -94,7 +94,8 @@ def field_unit(name: str) -> str | None:
     last = name.rsplit(".", 1)[-1]
     for suffix, unit in FIELD_SUFFIX_UNITS:
         if last.endswith(suffix):
-            return unit
+            # '_Ns_per_m' is not metres: a unit after '_per' is a denominator
+            return None if last[: -len(suffix)].endswith("_per") else unit
     return None
 
 

@@ -33,17 +33,22 @@ def cell_label(cell: Mapping, keys: Optional[Sequence[str]] = None) -> str:
     return ", ".join(parts) or "all cases"
 
 
+#: Field-name suffixes whose unit awdcli shows but does not convert (Bekker moduli).
+_SHOWN_UNITS = (("_N_per_cm_n1", "N/cm^(n+1)"), ("_N_per_cm_n2", "N/cm^(n+2)"))
+_SUFFIXES = ("_g_per_cm3", "_N_per_cm2", "_N_per_cm3", "_kmh", "_mps", "_kPa", "_bar", "_Pa",
+             "_deg", "_rad", "_mm", "_cm", "_kg", "_pct", "_kN", "_N", "_m")
+
+
 def parameter_label(path: str) -> str:
     """Axis label of a sampled parameter: ``'soil.cohesion_N_per_cm2' -> 'soil cohesion [N/cm^2]'``."""
     unit = field_unit(path)
     head, last = path.rsplit(".", 1) if "." in path else ("", path)
     text = last
-    if unit:
-        for suffix in ("_g_per_cm3", "_N_per_cm2", "_N_per_cm3", "_kmh", "_mps", "_kPa", "_bar", "_Pa",
-                       "_deg", "_rad", "_mm", "_cm", "_kg", "_pct", "_kN", "_N", "_m"):
-            if last.endswith(suffix):
-                text = last[: -len(suffix)]
-                break
+    for suffix, shown in _SHOWN_UNITS:
+        if last.endswith(suffix):
+            text, unit = last[: -len(suffix)], shown
+    if unit and text == last:
+        text = next((last[: -len(x)] for x in _SUFFIXES if last.endswith(x)), last)
     text = f"{head.split('.')[0]} {text.replace('_', ' ')}".strip()
     return f"{text} [{unit or '-'}]"
 
@@ -56,13 +61,17 @@ def _varying(cell_keys: Sequence[str], frame: pd.DataFrame) -> list[str]:
     return [k for k in cell_keys if k in frame and frame[k].astype(str).nunique() > 1] or list(cell_keys)
 
 
-def _bars(ax, labels, mid, lo, hi, colour="tab:blue", texts=None):
+def _bars(ax, labels, mid, lo, hi, colour="tab:blue", texts=None, inside=False):
     x = np.arange(len(labels))
-    mid = np.asarray(mid, dtype=float)
-    err = np.vstack([np.maximum(mid - np.asarray(lo, float), 0), np.maximum(np.asarray(hi, float) - mid, 0)])
+    mid, lo, hi = (np.asarray(v, dtype=float) for v in (mid, lo, hi))
+    err = np.vstack([np.maximum(mid - lo, 0), np.maximum(hi - mid, 0)])
     ax.bar(x, np.nan_to_num(mid), 0.7, color=colour, alpha=0.85)
     ax.errorbar(x, mid, yerr=np.nan_to_num(err), fmt="none", ecolor="black", capsize=4, lw=1.2)
     for i, t in enumerate(texts or []):
+        if inside:  # along the bar, so that neighbouring labels never overlap
+            ax.annotate(t, (x[i], 0.5 * np.nan_to_num(mid[i])), ha="center", va="center", fontsize=8,
+                        rotation=90, color="white")
+            continue
         top = hi[i] if np.isfinite(hi[i]) else (mid[i] if np.isfinite(mid[i]) else 0.0)
         ax.annotate(t, (x[i], top), ha="center", va="bottom", fontsize=8, xytext=(0, 3),
                     textcoords="offset points")
@@ -81,7 +90,7 @@ def rating_bars_figure(rob: pd.DataFrame, metric: str, cell_keys: Sequence[str],
     fig, ax = plt.subplots(figsize=(max(6.0, 1.0 + 0.8 * len(labels)), 4.8))
     texts = ["reference" if not np.isfinite(p) else f"P(beats) {p:.2f}" for p in r["p_beats"].astype(float)]
     _bars(ax, labels, r["rating_p50_pct"].astype(float), r["rating_p5_pct"].astype(float),
-          r["rating_p95_pct"].astype(float), texts=texts)
+          r["rating_p95_pct"].astype(float), texts=texts, inside=True)
     ax.axhline(100.0, color="grey", ls="--", lw=1)
     ref = r["reference"].iloc[0] if len(r) else "the reference"
     ax.set_ylabel(f"Rating of {split_unit(metric)[0]} [%]")
@@ -232,7 +241,7 @@ def mobility_map_figure(data: pd.DataFrame, x: str, y: str, z: str, cell_keys: S
         if is_go:
             zs = go_passes(df, criteria).to_numpy(dtype=float)
         else:
-            zs = pd.to_numeric(df[z], errors="coerce").to_numpy(dtype=float)
+            zs = np.array(pd.to_numeric(df[z], errors="coerce"), dtype=float)
             zs[df["status"].astype(str).to_numpy() != "ok"] = np.nan
         if np.isfinite(zs).sum() >= 3 and np.ptp(xs) > 0 and np.ptp(ys) > 0:
             X, Y, Z = kernel_map(xs, ys, zs)

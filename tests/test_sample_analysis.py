@@ -162,6 +162,9 @@ def test_go_probability_and_weight_scaled_criteria_by_hand():
     assert g.loc["go", "probability"] == pytest.approx(1 / 5)  # only 400 / 0.6
     assert g.loc["go", "n_failed"] == 1 and g.loc["go", "n"] == 5
     assert g.loc["go", "stderr"] == pytest.approx(math.sqrt(0.2 * 0.8 / 5))
+    # Wilson interval of 1 success in 5 (z = 1.96): 0.0362 .. 0.6245
+    assert g.loc["go", "ci95_low"] == pytest.approx(0.0362, abs=1e-4)
+    assert g.loc["go", "ci95_high"] == pytest.approx(0.6245, abs=1e-4)
 
 
 def test_robustness_pairs_the_design_rows_of_each_group():

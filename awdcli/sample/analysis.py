@@ -9,6 +9,7 @@ counted in ``n_failed``.
 
 from __future__ import annotations
 
+import math
 import operator
 import warnings
 from typing import Mapping, Sequence
@@ -82,9 +83,20 @@ def go_passes(df: pd.DataFrame, criteria: Sequence[str]) -> pd.Series:
     return out
 
 
+def wilson_interval(p: float, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion ``p`` from ``n`` trials (95 % for the
+    default ``z``); unlike ``p +- z se`` it does not collapse at ``p`` = 0 or 1."""
+    if n <= 0 or not np.isfinite(p):
+        return float("nan"), float("nan")
+    d = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / d
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
 def go_table(data: pd.DataFrame, cell_keys: Sequence[str], criteria: Sequence[str]) -> pd.DataFrame:
     """Probability of each criterion and of go (all of them) per cell, with its binomial
-    standard error ``sqrt(p (1 - p) / n)``."""
+    standard error ``sqrt(p (1 - p) / n)`` and 95 % Wilson interval ``ci95_low``-``ci95_high``."""
     rows = []
     for cell, df in cells(data, cell_keys):
         series = [(c, criterion_passes(df, c)) for c in criteria]
@@ -95,9 +107,11 @@ def go_table(data: pd.DataFrame, cell_keys: Sequence[str], criteria: Sequence[st
             v = v[np.isfinite(v)]
             p = float(v.mean()) if v.size else np.nan
             se = float(np.sqrt(p * (1 - p) / v.size)) if v.size else np.nan
-            rows.append({**cell, "criterion": name, "probability": p, "stderr": se, "n": int(v.size),
-                         "n_failed": int(len(df) - v.size)})
-    return pd.DataFrame(rows, columns=[*cell_keys, "criterion", "probability", "stderr", "n", "n_failed"])
+            lo, hi = wilson_interval(p, int(v.size))
+            rows.append({**cell, "criterion": name, "probability": p, "stderr": se, "ci95_low": lo,
+                         "ci95_high": hi, "n": int(v.size), "n_failed": int(len(df) - v.size)})
+    return pd.DataFrame(rows, columns=[*cell_keys, "criterion", "probability", "stderr", "ci95_low",
+                                       "ci95_high", "n", "n_failed"])
 
 
 def _matches(cell: Mapping, selector: Mapping) -> bool:

@@ -137,20 +137,19 @@ def go_probability_figure(go: pd.DataFrame, cell_keys: Sequence[str], study: str
     colours = plt.get_cmap("tab10")
     for j, c in enumerate(crits):
         g = go[go["criterion"] == c]
-        ps, ses = [], []
+        ps, los, his = [], [], []
         for cell in cell_list:
             hit = g
             for k, v in cell.items():
                 hit = hit[hit[k].astype(str) == str(v)]
-            ps.append(float(hit["probability"].iloc[0]) if len(hit) else np.nan)
-            ses.append(float(hit["stderr"].iloc[0]) if len(hit) else np.nan)
+            for out, col in ((ps, "probability"), (los, "ci95_low"), (his, "ci95_high")):
+                out.append(float(hit[col].iloc[0]) if len(hit) else np.nan)
         x = np.arange(len(cell_list)) + (j - (len(crits) - 1) / 2) * width
-        p, se = np.asarray(ps), np.asarray(ses)
-        lo, hi = np.clip(p - 1.96 * se, 0, 1), np.clip(p + 1.96 * se, 0, 1)
+        p, lo, hi = np.asarray(ps), np.asarray(los), np.asarray(his)
         ax.bar(x, np.nan_to_num(p), width * 0.92, color=colours(j % 10), label=c)
         ax.errorbar(x, p, yerr=np.nan_to_num(np.vstack([p - lo, hi - p])), fmt="none", ecolor="black", capsize=3)
-        for xi, pi in zip(x, p):
-            ax.annotate("n/a" if not np.isfinite(pi) else f"{pi:.2f}", (xi, 0 if not np.isfinite(pi) else pi),
+        for xi, pi, top in zip(x, p, hi):
+            ax.annotate("n/a" if not np.isfinite(pi) else f"{pi:.2f}", (xi, np.nan_to_num(top)),
                         ha="center", va="bottom", fontsize=7, xytext=(0, 2), textcoords="offset points")
     ax.set_xticks(np.arange(len(cell_list)))
     ax.set_xticklabels(labels, rotation=30 if max(map(len, labels), default=0) > 8 else 0)
@@ -158,7 +157,7 @@ def go_probability_figure(go: pd.DataFrame, cell_keys: Sequence[str], study: str
     ax.set_ylabel("Probability [-]")
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=min(3, len(crits)))
     ax.grid(axis="y", alpha=0.3)
-    ax.set_title(_title(study, "Probability of go (whiskers: 95 % binomial interval)"))
+    ax.set_title(_title(study, "Probability of go (whiskers: 95 % Wilson interval)"))
     return fig
 
 

@@ -7,10 +7,10 @@ description: >
   Saltelli design (base count 8, 40 cases per layout, 280 in all): percentiles of every metric,
   the probability of go (maximum drawbar pull above 0.3 times the vehicle's weight), the
   probability that each layout beats the locked centre differential O-L-O, Sobol' indices
-  and mobility maps over c and phi.  The towing force grows at 1000 N/s from about a third
-  of each layout's nominal maximum pull (the thesis test starts at 0 N and grows at 500 N/s):
-  about half the simulated time, the maximum drawbar pull within 0.5 % of the thesis ramp
-  except O-VC-O (+6 %, docs/uncertainty.md).
+  and mobility maps over c and phi.  The towing force grows at 1000 N/s from 20-35 % of
+  each layout's nominal maximum pull, below the peak of its tractive efficiency (the thesis
+  test starts at 0 N and grows at 500 N/s): about half the simulated time, the maximum
+  drawbar pull within 0.5 % of the thesis ramp except O-VC-O (+6 %, docs/uncertainty.md).
 base:
   vehicle: defender110
   soil: loam
@@ -21,7 +21,7 @@ base:
     vehicle.tyre.inflation_pressure_rear_bar: 1.0
 matrix:
   layout: [O-O-O, O-L-O, O-VC-O, O-SS-O, O-SC-O, FWD, RWD]
-  manoeuvre.initial_towing_force_N: [4500, 5000, 3000, 5000, 5000, 1500, 2000]
+  manoeuvre.initial_towing_force_N: [4500, 3000, 3000, 3000, 3000, 1500, 2000]
 zip: [[layout, manoeuvre.initial_towing_force_N]]
 metrics: [default]
 ratings:

@@ -116,7 +116,7 @@ def uncertainty_bars_figure(unc: pd.DataFrame, metric: str, cell_keys: Sequence[
         if limit is not None:
             ax.axhline(limit, color="tab:red", ls="--", lw=1.2, label=f"go: {text}")
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=8, loc="best")
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12))
     ax.set_ylabel(axis_label(metric))
     ax.set_title(_title(study, f"{split_unit(metric)[0].capitalize()}: median, whiskers P5-P95"))
     return fig

@@ -21,7 +21,9 @@ HELP = (
     "The first run of an installation compiles the numerical kernels once (about a minute, "
     "shown on stderr); progress shows each running case in simulated seconds.\n\n"
     "Writes into OUT (default runs/<study name>): OUT/summary.csv and .parquet, OUT/ratings.csv, "
-    "OUT/cases/<id>/timeseries.parquet, OUT/figures/ and OUT/study.resolved.yaml. Exit code "
+    "OUT/cases/<id>/timeseries.parquet, OUT/figures/ and OUT/study.resolved.yaml. A study "
+    "with a sample block also writes OUT/uncertainty.csv, go.csv, robustness.csv and "
+    "sensitivity.csv (docs/uncertainty.md). Exit code "
     "0 when every case succeeded, 1 when some failed (each recorded with its reason), 2 for "
     "invalid input.\n\n"
     "Example: awdcli run studies/quickstart.yaml --out runs/quickstart --jobs 2"
@@ -61,9 +63,9 @@ def register(app: typer.Typer) -> None:
         quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display."),
         max_cases: int = typer.Option(MAX_CASES, "--max-cases", help="Largest study matrix accepted (cases before exclusions)."),
     ) -> None:
+        from awdcli.sample.plan import prepare_file, write_plan
         from awdcli.study.engine import run_study
         from awdcli.study.executors import make_executor
-        from awdcli.study.load import prepare_study_file
         from awdcli.study.runner import load_runner
 
         if fmt not in ("text", "json"):
@@ -76,11 +78,20 @@ def register(app: typer.Typer) -> None:
             raise InputError("--scheduler needs --executor dask", "<command line>", "--scheduler")
         check_max_cases(max_cases)
         load_runner(runner)  # fail early on a bad --runner
-        prepared = prepare_study_file(study, runner=runner, output_format=output_format,
+        prepared, plan = prepare_file(study, runner=runner, output_format=output_format,
                                       max_cases=max_cases)
         out_dir = output_folder(out or default_out(prepared.spec.name))
         ex = make_executor(executor, jobs, scheduler, worker_timeout)
+        if plan is not None:
+            write_plan(prepared, plan, out_dir)
         res = run_study(prepared, out_dir, ex, force=force, progress=not quiet, figures=not no_figures)
+        if plan is not None:
+            from awdcli.sample.outputs import evaluate
+
+            sampled = evaluate(res.out, figures=not no_figures)
+            res.figures += sampled.figures
+            for msg in sampled.errors:
+                typer.echo(f"warning: {msg}", err=True)
         counts = {"cases": len(res.summary), "ok": int((res.summary["status"] == "ok").sum()),
                   "failed": res.failed, "computed": res.computed, "cached": res.cached}
         if fmt == "json":

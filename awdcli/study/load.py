@@ -94,7 +94,13 @@ def prepare_study_file(path: str | Path, runner: Runner = DEFAULT_RUNNER,
     awdcli.errors.InputError
         For any bad input, naming the file and the field (and the case).
     """
-    study = load_study_or_case(path, max_cases)
+    return prepare_study(load_study_or_case(path, max_cases), runner, output_format, max_cases)
+
+
+def prepare_study(study: StudyConfig, runner: Runner = DEFAULT_RUNNER,
+                  output_format: Optional[str] = None, max_cases: int = MAX_CASES) -> PreparedStudy:
+    """Prepare every case of a loaded study (its matrix; a ``sample`` block is
+    :mod:`awdcli.sample`'s to expand)."""
     spec = spec_from_config(study)
     if output_format:
         from dataclasses import replace

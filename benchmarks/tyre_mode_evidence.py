@@ -2,11 +2,15 @@
 ``vehicle.tyre.soft_soil_mode`` / ``curved_contact_correction``.
 
 Reduced runs of the shipped studies: studies/thesis/soils.yaml and inflation_pressure.yaml
-(O-O-O full throttle, 15 s) and studies/thesis/layouts_traction.yaml (the seven layouts on
-clay, loam and sand, drawbar pull test with the towing force growing at 2000 N/s).  Run::
+(O-O-O full throttle, 15 s), studies/thesis/layouts_traction.yaml (the seven layouts on
+clay, loam and sand, drawbar pull test with the towing force growing at 2000 N/s) and
+studies/validation/weight_distribution_soils.yaml (fig. 4.16) reduced to its loam row at the
+baseline weight distribution, steady-state cornering at 40, 60 and 80 km/h, and
+studies/validation/lane_change_soils.yaml (fig. 4.19, 60 km/h in 4th gear) on loam.  Run::
 
     python benchmarks/tyre_mode_evidence.py OUT [--variants elastic,switch,switch_curved]
-        [--studies soils,layouts_traction,inflation_pressure]
+        [--studies soils,layouts_traction,inflation_pressure,steady_state_loam,
+                   lane_change_loam]
 
 and it prints one table per study and writes OUT/<variant>/<study>/summary.csv.  With the
 variant ``elastic`` (no overrides) it also runs on a checkout without these options.
@@ -33,21 +37,30 @@ VARIANTS = {
     "curved": {"vehicle.tyre.curved_contact_correction": True},
 }
 
+#: study -> (file, manoeuvre changes, matrix changes)
 STUDIES = {
-    "soils": ("studies/thesis/soils.yaml", {"duration_s": 15.0}),
+    "soils": ("studies/thesis/soils.yaml", {"duration_s": 15.0}, {}),
     "layouts_traction": ("studies/thesis/layouts_traction.yaml",
-                         {"towing_force_rate_N_per_s": 2000.0, "duration_s": 15.0}),
-    "inflation_pressure": ("studies/thesis/inflation_pressure.yaml", {"duration_s": 15.0}),
+                         {"towing_force_rate_N_per_s": 2000.0, "duration_s": 15.0}, {}),
+    "inflation_pressure": ("studies/thesis/inflation_pressure.yaml", {"duration_s": 15.0}, {}),
+    "steady_state_loam": ("studies/validation/weight_distribution_soils.yaml",
+                          {"speeds_kmh": [40.0, 60.0, 80.0]},
+                          {"soil": ["loam"], "vehicle.mass.front_axle_load_kg": [1200],
+                           "vehicle.mass.rear_axle_load_kg": [1750]}),
+    "lane_change_loam": ("studies/validation/lane_change_soils.yaml", {}, {"soil": ["loam"]}),
 }
 
 
-def reduced(path: str, manoeuvre: dict, overrides: dict, name: str) -> dict:
+def reduced(path: str, manoeuvre: dict, matrix: dict, overrides: dict, name: str) -> dict:
     doc = copy.deepcopy(yaml.safe_load((ROOT / path).read_text()))
     doc["name"] = name
     base = doc["base"]
     base["manoeuvre"] = {**base["manoeuvre"], **manoeuvre}
     base["overrides"] = {**base.get("overrides", {}), **overrides}
+    doc["matrix"] = {**doc["matrix"], **matrix}
     doc.pop("figures", None)
+    if matrix:  # the ratings may refer to cases left out
+        doc.pop("ratings", None)
     return doc
 
 
@@ -55,11 +68,11 @@ def run(out: Path, variant: str, overrides: dict, jobs: int, studies: list[str]
         ) -> dict[str, pd.DataFrame]:
     tables = {}
     for study in studies:
-        path, man = STUDIES[study]
+        path, man, matrix = STUDIES[study]
         where = out / variant / study
         where.mkdir(parents=True, exist_ok=True)
         spec = where / "study.yaml"
-        spec.write_text(yaml.safe_dump(reduced(path, man, overrides, f"{study}-{variant}")))
+        spec.write_text(yaml.safe_dump(reduced(path, man, matrix, overrides, f"{study}-{variant}")))
         subprocess.run([sys.executable, "-m", "awdcli", "run", str(spec), "--out", str(where),
                         "--jobs", str(jobs)], check=True)
         tables[study] = pd.read_csv(where / "summary.csv")
@@ -74,7 +87,8 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=1)
     args = ap.parse_args()
     show = ("soil", "layout", "vehicle.tyre.inflation_pressure_front_bar", "time_to_50kmh_s",
-            "max_speed_kmh", "max_drawbar_pull_N", "max_tractive_efficiency", "motion_efficiency")
+            "max_speed_kmh", "max_drawbar_pull_N", "max_tractive_efficiency", "motion_efficiency",
+            "yaw_rate_gain_40kmh_1ps", "yaw_rate_gain_60kmh_1ps", "yaw_rate_gain_80kmh_1ps")
     for v in args.variants.split(","):
         tables = run(args.out, v, VARIANTS[v], args.jobs, args.studies.split(","))
         print(f"## {v}")

@@ -78,7 +78,7 @@ def test_vehicle_unknown_key_rejected(vehicle_dict):
 
 
 @settings(max_examples=30, deadline=None)
-@given(n=st.floats(min_value=0.05, max_value=1.5), kphi=st.floats(min_value=0.1, max_value=100))
+@given(n=st.floats(min_value=0.05, max_value=1.5), kphi=st.floats(min_value=0.1, max_value=20))
 def test_soil_kphi_conversion_property(n, kphi):
     """kphi_SI = kphi * 100^(n+2) for any valid exponent, and grows with kphi."""
     s = load_soil({"base": "clay", "n": n, "kphi_N_per_cm_n2": kphi})

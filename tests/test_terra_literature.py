@@ -289,3 +289,74 @@ def test_pascal_typed_for_bar_fails_in_a_real_process(tmp_path):
                                    "value in bar: expected 0.2-10 bar (is it given in another "
                                    "unit?)")
     assert proc.stdout == "" and not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("fields,needles", [
+    # Wong's tables give kphi in kN/m^(n+2): 1528.43 for LLL dry sand (n = 1.1) is
+    # 0.9643 N/cm^(n+2); typed as N/cm^(n+2) it is 10^(2n+1) = 1585 times too stiff
+    (dict(n=1.1, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=1528.43), ("N/cm^(n+2)", "kN/m^(n+2)", "0.9644")),
+    # heavy clay (n = 0.11): 1555.95 kN/m^(n+2) typed as N/cm^(n+2) (16.6 times too stiff)
+    (dict(n=0.11, kc_N_per_cm_n1=1.0, kphi_N_per_cm_n2=1555.95), ("N/cm^(n+2)", "kN/m^(n+2)")),
+    # snow (n = 1.6): 196.72 kN/m^(n+2), below any fixed bound on the number itself
+    (dict(n=1.6, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=196.72), ("N/cm^(n+2)", "kN/m^(n+2)")),
+    (dict(pressure_sinkage_law="reece", reece_k1_kPa=0.0, reece_k2_kN_per_m3=1.0e10), ("reece_k2_kN_per_m3", "kN/m^3")),
+    (dict(pressure_sinkage_law="reece", reece_k1_kPa=2.0e6, reece_k2_kN_per_m3=1.0e4), ("reece_k1_kPa", "kPa")),
+    (dict(pressure_sinkage_law="reece", reece_kc_prime=0.0, reece_kphi_prime=1.0e9), ("reece_kphi_prime", "kN/m^3")),
+])
+def test_literature_units_typed_in_the_wrong_field_are_rejected(tmp_path, fields, needles):
+    base = dict(n=1.0, cohesion_N_per_cm2=0.1, friction_angle_deg=30.0, shear_modulus_cm=1.0)
+    path = soil_yaml(tmp_path / "bad.yaml", **{**base, **fields})
+    res = CliRunner().invoke(app, ["tyre", "sweep", "--soil", str(path), "--out",
+                                   str(tmp_path / "o")])
+    assert res.exit_code == 2
+    line = res.stderr.strip()
+    assert line.startswith("error: ") and line.count("\n") == 0
+    for needle in needles:
+        assert needle in line
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("fields", [
+    dict(n=1.1, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=0.9643),       # LLL dry sand
+    dict(n=0.11, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=95.9),        # heavy clay (Wong)
+    dict(n=1.6, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=0.0124),       # snow (Wong)
+    dict(pressure_sinkage_law="reece", reece_k1_kPa=2300.0, reece_k2_kN_per_m3=4.4e4),
+])
+def test_literature_soils_in_the_expected_units_are_accepted(tmp_path, fields):
+    base = dict(n=1.0, cohesion_N_per_cm2=0.1, friction_angle_deg=30.0, shear_modulus_cm=1.0)
+    load_soil(soil_yaml(tmp_path / "ok.yaml", **{**base, **fields}))
+
+
+def test_small_lab_wheel_radius_is_accepted(tmp_path):
+    """A lab / rover wheel of 8 cm radius runs; 1 cm (a value in dm or a typo) does not."""
+    res = CliRunner().invoke(app, ["tyre", "sweep", "--soil", str(sand_file(tmp_path)),
+                                   "--radius", "0.08", "--width", "0.05", "--load", "50",
+                                   "--wong-reece", "--slip", "0.2:0.2:1", "--format", "json",
+                                   "--out", str(tmp_path / "o")])
+    assert res.exit_code == 0, res.output
+    row = json.loads(res.stdout)[0]
+    assert 0.0 < row["sinkage_m"] < 0.08
+    bad = CliRunner().invoke(app, ["tyre", "sweep", "--soil", "loam", "--radius", "0.01",
+                                   "--out", str(tmp_path / "x")])
+    assert bad.exit_code == 2 and " m" in bad.stderr and "radius" in bad.stderr
+
+
+def test_scientific_notation_in_a_soil_file_is_a_number(tmp_path):
+    """YAML 1.1 reads 1.0e4 (no sign in the exponent) and 1e-1 as strings; the loader reads
+    them as numbers, so the file gives the same wheel as one with plain decimals."""
+    text = ("kind: soil\nname: {name}\ndensity_g_per_cm3: 1.6\nn: 1.1\n"
+            "pressure_sinkage_law: reece\nreece_k1_kPa: 0\nreece_k2_kN_per_m3: {k2}\n"
+            "cohesion_N_per_cm2: {c}\nfriction_angle_deg: 28\nshear_modulus_cm: 1.0\n")
+    sci = tmp_path / "sci.yaml"
+    sci.write_text(text.format(name="sci", k2="1.0e4", c="1e-1"))
+    plain = tmp_path / "plain.yaml"
+    plain.write_text(text.format(name="plain", k2="10000.0", c="0.1"))
+    assert load_soil(sci).reece_k2_N_per_m3 == 1.0e7
+    a = sweep(sci, "--wong-reece")[0]
+    b = sweep(plain, "--wong-reece")[0]
+    assert a["Fx_N"] == b["Fx_N"] and a["sinkage_m"] == b["sinkage_m"]
+    # Reece sigma = k2 (z/b)^n b at kc' = 0: the sweep's sinkage carries the file's k2
+    R, bw, W = WHEEL["R"], WHEEL["b"], WHEEL["W"]
+    th1, _, _ = wong_reece_quadrature(reece_sigma(0.0, 1.0e7, 1.1, bw), R, bw, W, 0.2, 1000.0,
+                                      math.radians(28.0), 0.01, 0.43, 0.32)
+    assert a["sinkage_m"] == pytest.approx(R * (1.0 - math.cos(th1)), rel=1e-3)

@@ -65,15 +65,28 @@ def per_m_power_to_per_cm_power(value: float, power: float) -> float:
 #: unit named.
 PLAUSIBLE_RANGES = {
     "inflation_pressure_bar": (0.2, 10.0, "bar"),
-    "tyre_radius_cm": (10.0, 200.0, "cm"),
+    "tyre_radius_cm": (2.0, 200.0, "cm"),  # from lab and rover wheels up
     "tyre_width_cm": (2.0, 200.0, "cm"),
-    "tyre_radius_m": (0.1, 2.0, "m"),
+    "tyre_radius_m": (0.02, 2.0, "m"),
     "tyre_width_m": (0.02, 2.0, "m"),
     "soil_density_g_per_cm3": (0.3, 3.0, "g/cm^3"),
     "bekker_kc_N_per_cm_n1": (0.0, 1.0e4, "N/cm^(n+1)"),
     "bekker_kphi_N_per_cm_n2": (0.0, 1.0e4, "N/cm^(n+2)"),
     "cohesion_N_per_cm2": (0.0, 100.0, "N/cm^2"),
+    # Reece p = (k1 + k2 b)(z/b)^n: k1 = c kc' up to 10 MPa (c below 1 MPa, kc' below a few
+    # hundred), k2 = gamma_s kphi' up to 5e5 kN/m^3 (kphi' of soils below about 3e4); a value
+    # in Pa or N/m^3 is 1000 times larger
+    "reece_k1_kPa": (0.0, 1.0e4, "kPa"),
+    "reece_k2_kN_per_m3": (0.0, 5.0e5, "kN/m^3"),
 }
+
+#: Largest plausible frictional term kphi z^n of a soil at a sinkage of
+#: :data:`KPHI_REFERENCE_SINKAGE_CM` [N/cm^2] (10 MPa; Wong's stiffest tabulated soil, a heavy
+#: clay, gives 1.2 MPa).  kphi [N/cm^(n+2)] typed from a table in kN/m^(n+2) is
+#: 10^(2n+1) times too large (1585 for n = 1.1, 17 for n = 0.11), which a fixed bound on
+#: the number cannot catch for every n; a bound on the pressure it gives can.
+KPHI_PRESSURE_MAX_N_PER_CM2 = 1000.0
+KPHI_REFERENCE_SINKAGE_CM = 10.0
 
 
 def check_plausible(value: float, quantity: str) -> None:
@@ -83,3 +96,19 @@ def check_plausible(value: float, quantity: str) -> None:
     if not (low <= value <= high):
         raise ValueError(f"{value:g} is not a plausible value in {unit}: expected "
                          f"{low:g}-{high:g} {unit} (is it given in another unit?)")
+
+
+def check_plausible_kphi(kphi_N_per_cm_n2: float, n: float) -> None:
+    """Raise ``ValueError`` naming the expected unit when Bekker's kphi [N/cm^(n+2)] with the
+    exponent ``n`` [-] gives a frictional pressure kphi z^n above
+    :data:`KPHI_PRESSURE_MAX_N_PER_CM2` at the sinkage :data:`KPHI_REFERENCE_SINKAGE_CM`; the
+    message gives the value read in kN/m^(n+2), the unit of Wong's tables."""
+    check_plausible(kphi_N_per_cm_n2, "bekker_kphi_N_per_cm_n2")
+    p = kphi_N_per_cm_n2 * KPHI_REFERENCE_SINKAGE_CM ** n  # N/cm^2
+    if p > KPHI_PRESSURE_MAX_N_PER_CM2:
+        as_kn = kphi_N_per_cm_n2 * 1.0e3 / 100.0 ** (n + 2.0)
+        raise ValueError(
+            f"{kphi_N_per_cm_n2:g} N/cm^(n+2) with n = {n:g} gives kphi z^n = {p / 100.0:.3g} "
+            f"MPa at z = {KPHI_REFERENCE_SINKAGE_CM:g} cm, not plausible for a soil (at most "
+            f"{KPHI_PRESSURE_MAX_N_PER_CM2 / 100.0:g} MPa): expected N/cm^(n+2); if it is in "
+            f"kN/m^(n+2) (as in Wong's tables) it is {as_kn:.4g} N/cm^(n+2)")

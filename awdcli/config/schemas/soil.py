@@ -10,11 +10,13 @@ from __future__ import annotations
 
 from typing import Literal, Optional
 
-from pydantic import Field, computed_field, field_validator, model_validator
+from pydantic import Field, ValidationInfo, computed_field, field_validator, model_validator
 
 from awdcli.config.schemas.base import Fraction, Model, NonNegative, Positive
 from awdcli.config.units import (CM, DEG, G_PER_CM3, GRAVITY, N_PER_CM2, N_PER_CM3,
-                                 check_plausible, per_cm_power_to_per_m_power)
+                                 PLAUSIBLE_RANGES,
+                                 check_plausible, check_plausible_kphi,
+                                 per_cm_power_to_per_m_power)
 
 #: Wong-Reece maximum-stress coefficients of theta_m = (c1 + c2 i) theta_1 when a soil file
 #: gives none (Wong and Reece 1967, sand) [-]
@@ -127,9 +129,20 @@ class SoilConfig(Model):
 
     @field_validator("kphi_N_per_cm_n2")
     @classmethod
-    def _plausible_kphi(cls, v: Optional[float]) -> Optional[float]:
+    def _plausible_kphi(cls, v: Optional[float], info: ValidationInfo) -> Optional[float]:
         if v is not None:
-            check_plausible(v, "bekker_kphi_N_per_cm_n2")
+            n = info.data.get("n")
+            if n is None:  # n itself invalid (reported on its own): the fixed range only
+                check_plausible(v, "bekker_kphi_N_per_cm_n2")
+            else:
+                check_plausible_kphi(v, n)
+        return v
+
+    @field_validator("reece_k1_kPa", "reece_k2_kN_per_m3")
+    @classmethod
+    def _plausible_reece(cls, v: Optional[float], info: ValidationInfo) -> Optional[float]:
+        if v is not None:
+            check_plausible(v, str(info.field_name))
         return v
 
     @field_validator("cohesion_N_per_cm2")
@@ -168,6 +181,15 @@ class SoilConfig(Model):
                 or (all(given_prime) and not any(given_dim))):
             raise ValueError("pressure_sinkage_law 'reece' needs either reece_k1_kPa and "
                              "reece_k2_kN_per_m3, or reece_kc_prime and reece_kphi_prime")
+        if given_prime[0]:  # the dimensionless form: bound the moduli it gives
+            for name, form, value, quantity in (
+                    ("reece_kc_prime", "k1 = c kc'", self.reece_k1_Pa, "reece_k1_kPa"),
+                    ("reece_kphi_prime", "k2 = gamma_s kphi'", self.reece_k2_N_per_m3,
+                     "reece_k2_kN_per_m3")):
+                low, high, unit = PLAUSIBLE_RANGES[quantity]
+                if not low <= value / 1.0e3 <= high:
+                    raise ValueError(f"{name}: {form} = {value / 1.0e3:g} {unit} is not "
+                                     f"plausible: expected {low:g}-{high:g} {unit}")
         if not (self.reece_k1_Pa > 0.0 or self.reece_k2_N_per_m3 > 0.0):
             raise ValueError("Reece moduli give k1 + k2 b = 0: the soil carries no pressure")
         return self

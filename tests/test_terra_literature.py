@@ -34,7 +34,7 @@ def soil_yaml(path, **fields):
 
 def sand_file(tmp_path, **extra):
     n = SAND["n"]
-    return soil_yaml(tmp_path / "lll_sand.yaml", n=n, kc_N_per_cm_n1=0,
+    return soil_yaml(tmp_path / "sand_kc0.yaml", n=n, kc_N_per_cm_n1=0,
                      kphi_N_per_cm_n2=SAND["kphi_SI"] / 100.0 ** (n + 2.0),
                      cohesion_N_per_cm2=SAND["c_Pa"] / 1e4,
                      friction_angle_deg=SAND["phi_deg"], shear_modulus_cm=SAND["K_m"] * 100.0,
@@ -188,7 +188,7 @@ def test_literature_soil_needs_no_as2tm_coefficients(tmp_path):
             cfg.damping_Ns_per_m) == (0.0, 1.0, 0.0, 0.0, 0.0)
     assert cfg.stiffness_N_per_cm3 is None and cfg.stiffness_N_per_m3 >= 1e15
     assert (cfg.wong_reece_c1, cfg.wong_reece_c2) == (0.43, 0.32)
-    shown = CliRunner().invoke(app, ["show", "soil", str(tmp_path / "lll_sand.yaml")])
+    shown = CliRunner().invoke(app, ["show", "soil", str(tmp_path / "sand_kc0.yaml")])
     assert shown.exit_code == 0, shown.output
     assert "wong_reece_c1: 0.43" in shown.stdout and "wong_reece_c2: 0.32" in shown.stdout
 

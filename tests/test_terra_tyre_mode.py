@@ -187,3 +187,19 @@ def test_mode_diagnostic_compares_with_inflation_plus_carcass_pressure():
     above = 6000.0 * (1.03 * p_gcr / p6) ** 2
     assert row(between, "loam", ELASTIC)[C.MODE] == C.MODE_RIGID
     assert row(above, "loam", ELASTIC)[C.MODE] == C.MODE_ELASTIC
+
+
+def test_static_sinkage_falls_inside_the_blend_band_while_the_hub_drop_grows():
+    """docs/soils.md: front tyre on loam, band between about 9.6 and 11.7 kN (p_rig against
+    p_i + p_c = 199 kPa): the tyre flattens faster than the load grows, so the static
+    sinkage falls (7.64 cm at 10.0 kN, 7.43 cm at 10.9 kN) while the hub drop, sinkage plus
+    deflection, rises with the load; below and above the band the sinkage grows."""
+    loads = (9000.0, 10000.0, 10500.0, 10900.0, 12000.0)
+    r = [row(f, "loam", SWITCH, slip=0.0) for f in loads]
+    z = [x[C.SINKAGE_STATIC] for x in r]
+    drop = [x[C.SINKAGE_STATIC] + x[C.DEFLECTION] for x in r]
+    assert r[0][C.DEFLECTION] == 0.0 and z[0] < z[1]  # rigid rim below the band
+    assert z[1] > z[2] > z[3]  # inside it
+    assert z[4] > z[3]  # the elastic tyre above it
+    assert all(b > a for a, b in zip(drop, drop[1:]))
+    assert z[1] == pytest.approx(0.0764, abs=5e-4) and z[3] == pytest.approx(0.0743, abs=5e-4)

@@ -89,15 +89,6 @@ KPHI_PRESSURE_MAX_N_PER_CM2 = 1000.0
 KPHI_REFERENCE_SINKAGE_CM = 10.0
 
 
-def check_plausible(value: float, quantity: str) -> None:
-    """Raise ``ValueError`` naming the expected unit when ``value`` lies outside the plausible
-    range of ``quantity`` (a key of :data:`PLAUSIBLE_RANGES`)."""
-    low, high, unit = PLAUSIBLE_RANGES[quantity]
-    if not (low <= value <= high):
-        raise ValueError(f"{value:g} is not a plausible value in {unit}: expected "
-                         f"{low:g}-{high:g} {unit} (is it given in another unit?)")
-
-
 def check_plausible_kphi(kphi_N_per_cm_n2: float, n: float) -> None:
     """Raise ``ValueError`` naming the expected unit when Bekker's kphi [N/cm^(n+2)] with the
     exponent ``n`` [-] gives a frictional pressure kphi z^n above
@@ -112,3 +103,13 @@ def check_plausible_kphi(kphi_N_per_cm_n2: float, n: float) -> None:
             f"MPa at z = {KPHI_REFERENCE_SINKAGE_CM:g} cm, not plausible for a soil (at most "
             f"{KPHI_PRESSURE_MAX_N_PER_CM2 / 100.0:g} MPa): expected N/cm^(n+2); if it is in "
             f"kN/m^(n+2) (as in Wong's tables) it is {as_kn:.4g} N/cm^(n+2)")
+
+
+def check_plausible(value: float, quantity: str) -> None:
+    """Raise ``ValueError`` naming the expected unit when ``value`` lies outside the plausible
+    range of ``quantity`` (a key of :data:`PLAUSIBLE_RANGES`)."""
+    low, high, unit = PLAUSIBLE_RANGES[quantity]
+    if not (low <= value <= high):
+        raise ValueError(f"{value:g} is not a plausible value in {unit}: expected "
+                         f"{low:g}-{high:g} {unit} (is it given in another unit?)")
+

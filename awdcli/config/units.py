@@ -112,4 +112,3 @@ def check_plausible(value: float, quantity: str) -> None:
     if not (low <= value <= high):
         raise ValueError(f"{value:g} is not a plausible value in {unit}: expected "
                          f"{low:g}-{high:g} {unit} (is it given in another unit?)")
-

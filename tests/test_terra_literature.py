@@ -295,8 +295,8 @@ def test_pascal_typed_for_bar_fails_in_a_real_process(tmp_path):
     # Wong's tables give kphi in kN/m^(n+2): 1528.43 for LLL dry sand (n = 1.1) is
     # 0.9643 N/cm^(n+2); typed as N/cm^(n+2) it is 10^(2n+1) = 1585 times too stiff
     (dict(n=1.1, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=1528.43), ("N/cm^(n+2)", "kN/m^(n+2)", "0.9644")),
-    # heavy clay (n = 0.11): 1555.95 kN/m^(n+2) typed as N/cm^(n+2) (16.6 times too stiff)
-    (dict(n=0.11, kc_N_per_cm_n1=1.0, kphi_N_per_cm_n2=1555.95), ("N/cm^(n+2)", "kN/m^(n+2)")),
+    # a clay (n = 0.13): 1555.95 kN/m^(n+2) typed as N/cm^(n+2) (18 times too stiff)
+    (dict(n=0.13, kc_N_per_cm_n1=1.0, kphi_N_per_cm_n2=1555.95), ("N/cm^(n+2)", "kN/m^(n+2)")),
     # snow (n = 1.6): 196.72 kN/m^(n+2), below any fixed bound on the number itself
     (dict(n=1.6, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=196.72), ("N/cm^(n+2)", "kN/m^(n+2)")),
     (dict(pressure_sinkage_law="reece", reece_k1_kPa=0.0, reece_k2_kN_per_m3=1.0e10), ("reece_k2_kN_per_m3", "kN/m^3")),
@@ -318,7 +318,7 @@ def test_literature_units_typed_in_the_wrong_field_are_rejected(tmp_path, fields
 
 @pytest.mark.parametrize("fields", [
     dict(n=1.1, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=0.9643),       # LLL dry sand
-    dict(n=0.11, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=95.9),        # heavy clay (Wong)
+    dict(n=0.13, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=85.5),        # the same clay
     dict(n=1.6, kc_N_per_cm_n1=0.0, kphi_N_per_cm_n2=0.0124),       # snow (Wong)
     dict(pressure_sinkage_law="reece", reece_k1_kPa=2300.0, reece_k2_kN_per_m3=4.4e4),
 ])

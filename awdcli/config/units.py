@@ -81,10 +81,11 @@ PLAUSIBLE_RANGES = {
 }
 
 #: Largest plausible frictional term kphi z^n of a soil at a sinkage of
-#: :data:`KPHI_REFERENCE_SINKAGE_CM` [N/cm^2] (10 MPa; Wong's stiffest tabulated soil, a heavy
-#: clay, gives 1.2 MPa).  kphi [N/cm^(n+2)] typed from a table in kN/m^(n+2) is
-#: 10^(2n+1) times too large (1585 for n = 1.1, 17 for n = 0.11), which a fixed bound on
-#: the number cannot catch for every n; a bound on the pressure it gives can.
+#: :data:`KPHI_REFERENCE_SINKAGE_CM` [N/cm^2] (10 MPa; the clays of Wong's tables, e.g.
+#: 1555.95 kN/m^(n+2) with n = 0.13, give about 1.2 MPa).  kphi [N/cm^(n+2)] typed from a
+#: table in kN/m^(n+2) is 10^(2n+1) times too large (1585 for n = 1.1, 18 for n = 0.13),
+#: which a fixed bound on the number cannot catch for every n; a bound on the pressure it
+#: gives can.
 KPHI_PRESSURE_MAX_N_PER_CM2 = 1000.0
 KPHI_REFERENCE_SINKAGE_CM = 10.0
 

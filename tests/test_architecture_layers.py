@@ -1,7 +1,7 @@
 """The package's layers import only downwards (docs/architecture.md).
 
 config -> physics (terra, visco, vehicle; drivetrain, which composes visco devices) -> sim
--> manoeuvres, metrics -> study -> cli.  Foundation modules (errors, outputs,
+-> manoeuvres, metrics -> study -> tune -> cli.  Foundation modules (errors, outputs,
 fit_statistics) sit below everything.  Physics packages do not import each other, except
 the drivetrain, which builds the visco-lock devices into the driveline.
 """
@@ -24,7 +24,8 @@ LAYER = {
     "sim": 3,
     "manoeuvres": 4, "metrics": 4,
     "study": 5,
-    "cli": 6, "__main__": 6,
+    "tune": 6,
+    "cli": 7, "__main__": 7,
 }
 #: Imports between packages of the same layer that the architecture allows.
 SIDEWAYS = {("drivetrain", "visco"), ("__main__", "cli")}

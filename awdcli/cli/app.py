@@ -25,6 +25,7 @@ COMMAND_MODULES: list[str] = [
     "rig",
     "fit_soil",
     "tyre",
+    "tune",
 ]
 
 class OneLineErrorGroup(TyperGroup):

@@ -9,9 +9,9 @@ import typer
 from awdcli.cli.contract import error_line, handle_errors
 from awdcli.errors import InputError
 
-HELP = """Validate input files (vehicle, soil, fluid, device, case or study; YAML or TOML).
+HELP = """Validate input files (vehicle, soil, fluid, device, case, study or tune; YAML or TOML).
 
-Each file is loaded with everything it references, overrides applied. Prints `ok FILE` per valid file on stdout and one `error: FILE: FIELD: problem` line per invalid file on stderr. Exit code 0 when every file is valid, 2 otherwise.
+Each file is loaded with everything it references, overrides applied; a tune (a study's tune: block or a tune file) is checked against its study's cases. Prints `ok FILE` per valid file on stdout and one `error: FILE: FIELD: problem` line per invalid file on stderr. Exit code 0 when every file is valid, 2 otherwise.
 
 Example: awdcli validate vehicles/*.yaml soils/clay.yaml studies/quickstart.yaml
 """
@@ -30,7 +30,12 @@ def register(app: typer.Typer) -> None:
         bad = 0
         for path in files:
             try:
-                load_any(path)
+                model = load_any(path)
+                if getattr(model, "tune", None) is not None:
+                    from awdcli.config.tuning import load_tune
+                    from awdcli.tune.problem import build_problem
+
+                    build_problem(load_tune(path))
             except InputError as exc:
                 bad += 1
                 error_line(exc.one_line() if exc.file else InputError(exc.problem, path, exc.field).one_line())

@@ -386,7 +386,11 @@ def load_any(path: PathLike):
         return load_case(p)
     if kind == "study":
         return load_study(p)
-    raise InputError(f"unknown kind {kind!r} (vehicle, soil, fluid, device, case or study)", file=p, field="kind")
+    if kind == "tune":
+        from awdcli.config.tuning import load_tune
+
+        return load_tune(p)
+    raise InputError(f"unknown kind {kind!r} (vehicle, soil, fluid, device, case, study or tune)", file=p, field="kind")
 
 
 def input_dict(model) -> dict:

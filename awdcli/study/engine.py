@@ -22,6 +22,8 @@ from awdcli.study.store import RunDir
 from awdcli.study.tables import ratings_table, summary_table
 
 RESOLVED = "study.resolved.yaml"
+#: The YAML writer of the resolved inputs (libyaml's when installed: the file holds every case).
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
 
 @dataclass
@@ -132,8 +134,8 @@ def run_study(
     run = RunDir(out)
     run.root.mkdir(parents=True, exist_ok=True)
     run.remove_partial_files()
-    write_text(run.root / RESOLVED, yaml.safe_dump(resolved_document(study), sort_keys=False,
-                                                   allow_unicode=True))
+    write_text(run.root / RESOLVED, yaml.dump(resolved_document(study), Dumper=_DUMPER, sort_keys=False,
+                                              allow_unicode=True))
     outcomes: dict[str, CaseOutcome] = {}
     todo: list[CaseTask] = []
     by_id = {c.case_id: c for c in study.cases}

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any, Mapping, Optional, Sequence
 
 from awdcli.config import CaseConfig, StudyConfig, load_study
 from awdcli.metrics import MetricContext
@@ -77,14 +77,37 @@ def prepare_study_file(path: str | Path, runner: Runner = DEFAULT_RUNNER,
     awdcli.errors.InputError
         For any bad input, naming the file and the field (and the case).
     """
-    study = load_study_or_case(path)
+    return prepare_study(load_study_or_case(path), runner=runner, output_format=output_format)
+
+
+def prepare_study(study: StudyConfig, runner: Runner = DEFAULT_RUNNER, output_format: Optional[str] = None,
+                  values: Optional[Mapping[str, Any]] = None, metrics: Sequence[str] = ()) -> PreparedStudy:
+    """Prepare every case of a loaded study, with ``values`` set on every case.
+
+    ``values`` maps case keys or dotted paths (as matrix keys) to values that hold for the
+    whole study (a tuning trial, a sample); the matrix then varies what it varies on top.
+    ``metrics`` are computed for every case besides the study's own.
+
+    Raises
+    ------
+    awdcli.errors.InputError
+        For any bad input, naming the file and the field (and the case).
+    """
+    from dataclasses import replace
+
+    from awdcli.study.matrix import CasePoint, apply_point
+
     spec = spec_from_config(study)
+    fixed = dict(values or {})
     if output_format:
-        from dataclasses import replace
-
         spec = replace(spec, output_format=output_format)
+    if fixed:
+        spec = replace(spec, base=apply_point(spec.base, CasePoint(tuple(fixed.items())), spec.case_fields))
+    if metrics:
+        own = list(spec.metrics) or ["default"]
+        spec = replace(spec, metrics=own + [m for m in metrics if m not in own])
 
-    def resolve(case_spec: dict, values: dict, case_id: str) -> CaseConfig:
-        return study.case_with(values, name=case_id)
+    def resolve(case_spec: dict, point: dict, case_id: str) -> CaseConfig:
+        return study.case_with({**fixed, **point}, name=case_id)
 
     return prepare(spec, resolve, context_from_case, runner)

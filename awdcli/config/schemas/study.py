@@ -17,6 +17,7 @@ from pydantic import Field, PrivateAttr, model_validator
 
 from awdcli.config.schemas.base import Model
 from awdcli.config.schemas.case import CaseConfig
+from awdcli.config.schemas.tune import TuneConfig
 
 
 class RatingConfig(Model):
@@ -69,6 +70,7 @@ class StudyConfig(Model):
     figures: list[Union[FigureType, FigureConfig]] = Field(
         default_factory=list, description="chart types or {type, group_by, channels}; empty: the manoeuvre's defaults")
     output: OutputConfig = OutputConfig()
+    tune: Optional[TuneConfig] = Field(None, description="optimisation of the study (awdcli tune); ignored by awdcli run")
 
     _base_raw: dict = PrivateAttr(default_factory=dict)
     _base_dir: Optional[Path] = PrivateAttr(default=None)

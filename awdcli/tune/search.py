@@ -1,0 +1,342 @@
+"""The search: an Optuna study in ``DIR/tune.sqlite3`` driving ordinary study runs.
+
+Each trial asks Optuna for the variables, prepares the base study with them set on every
+case (:func:`awdcli.study.load.prepare_study`), runs it with :func:`awdcli.study.engine.run_study`
+in ``DIR/trials/<digest of the values>/`` (so equal values share their cached cases), and
+tells Optuna the objectives; constraint violations go to the sampler through the trial's
+user attributes (``violations``, <= 0 feasible).
+
+Resuming: the Optuna study is loaded when it exists.  A trial left RUNNING by a process of
+this host that no longer lives is marked failed (``interrupted``) and its values are queued
+again, so its cases already computed come from the cache; finished trials are never
+repeated.  Several ``awdcli tune`` processes on the same DIR share the study and its budget.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import socket
+import threading
+import time
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Optional
+
+from awdcli.errors import InputError
+from awdcli.study.hashing import canonical
+from awdcli.study.paths import value_at, values_digest
+from awdcli.tune.problem import Evaluation, TuneProblem, evaluate
+
+STORAGE = "tune.sqlite3"
+#: Violation recorded for a constraint that could not be evaluated (treated as infeasible).
+UNKNOWN_VIOLATION = 1.0e30
+
+
+@dataclass
+class TrialRecord:
+    """One evaluated point (a trial or a reference)."""
+
+    number: Optional[int]
+    values: dict[str, Any]  # path -> value
+    evaluation: Evaluation
+    run_dir: Path
+    case_ids: list[str]
+    wall_time_s: float = 0.0
+    name: str = ""
+    at_paths: dict[str, Any] = field(default_factory=dict)  # variable path -> value in the first case
+
+
+@dataclass
+class TuneRun:
+    """The result of :func:`run_tune`."""
+
+    out: Path
+    started: int = 0  # trials run by this command
+    references: list[TrialRecord] = field(default_factory=list)
+    stopped_by: str = "trials"
+
+
+def _optuna():
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
+    return optuna
+
+
+def distributions(problem: TuneProblem) -> dict[str, Any]:
+    """Optuna distributions of the variables, by column label."""
+    optuna = _optuna()
+    out = {}
+    for v in problem.variables:
+        if v.type == "categorical":
+            out[v.label] = optuna.distributions.CategoricalDistribution(list(v.choices or []))
+        elif v.type == "int":
+            out[v.label] = optuna.distributions.IntDistribution(int(v.low), int(v.high), log=v.scale == "log",
+                                                                step=int(v.step or 1))
+        else:
+            out[v.label] = optuna.distributions.FloatDistribution(float(v.low), float(v.high),
+                                                                  log=v.scale == "log", step=v.step)
+    return out
+
+
+def trial_values(problem: TuneProblem, params: dict[str, Any]) -> dict[str, Any]:
+    """Path -> value of a trial's parameters (by label)."""
+    out = {}
+    for v in problem.variables:
+        x = params[v.label]
+        out[v.path] = int(x) if v.type == "int" else float(x) if v.type == "float" else x
+    return out
+
+
+def _violations(n: int) -> Callable:
+    def constraints(trial) -> list[float]:
+        return list((trial.user_attrs.get("result") or {}).get("violations") or [UNKNOWN_VIOLATION] * n)
+
+    return constraints
+
+
+def _new_constraint_api() -> bool:
+    """Optuna >= 5 takes constraints per trial (``Trial.set_constraint``), not from a function."""
+    import optuna
+
+    return hasattr(optuna.trial.Trial, "set_constraint")
+
+
+def make_sampler(problem: TuneProblem):
+    """TPE for one objective, NSGA-II for several (or as the tune says), seeded."""
+    optuna = _optuna()
+    s = problem.tune.sampler
+    seed = problem.tune.budget.seed
+    kind = s.type or ("tpe" if len(problem.objectives) == 1 else "nsga2")
+    cons = _violations(len(problem.constraints)) if problem.constraints and not _new_constraint_api() else None
+    if kind == "tpe":
+        startup = s.startup_trials or max(5, 2 * len(problem.variables))
+        return optuna.samplers.TPESampler(seed=seed, n_startup_trials=startup, constraints_func=cons,
+                                          multivariate=len(problem.variables) > 1)
+    return optuna.samplers.NSGAIISampler(seed=seed, population_size=s.population_size or 10,
+                                         constraints_func=cons)
+
+
+def signature(problem: TuneProblem) -> str:
+    """Digest of what the search depends on: the tune block and the base study's cases."""
+    doc = {"tune": canonical(problem.tune), "cases": [c.case_hash for c in problem.base.cases]}
+    return values_digest({"doc": json.dumps(doc, sort_keys=True)}, 16)
+
+
+def open_study(problem: TuneProblem, out: Path):
+    """Create or load the Optuna study of ``out`` (an InputError when it holds another tune)."""
+    optuna = _optuna()
+    db = (out / STORAGE).resolve()
+    storage = optuna.storages.RDBStorage(f"sqlite:///{db}", engine_kwargs={"creator": lambda: _connect(db)})
+    directions = [o.goal for o in problem.objectives]
+    study = optuna.create_study(study_name=problem.name, storage=storage, load_if_exists=True,
+                                directions=directions, sampler=make_sampler(problem))
+    sig = signature(problem)
+    found = study.user_attrs.get("signature")
+    if found is None:
+        study.set_user_attr("signature", sig)
+        study.set_user_attr("variables", [v.label for v in problem.variables])
+    elif found != sig:
+        raise InputError("holds a search of a different tune or base study (use another --out)",
+                         out / STORAGE, "tune")
+    return study
+
+
+def _connect(db: Path):
+    """A SQLite connection in write-ahead-log mode: several workers read while one writes, and a
+    commit survives the kill of its process without a disk flush per commit."""
+    import sqlite3
+
+    con = sqlite3.connect(str(db), timeout=120.0, check_same_thread=False)
+    con.execute("PRAGMA journal_mode=WAL")
+    con.execute("PRAGMA synchronous=NORMAL")
+    return con
+
+
+def _worker_id() -> str:
+    return f"{socket.gethostname()}:{os.getpid()}"
+
+
+def _alive(worker: str) -> bool:
+    host, _, pid = worker.rpartition(":")
+    if host != socket.gethostname():
+        return True  # another machine's worker: cannot tell, leave it
+    try:
+        os.kill(int(pid), 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, ValueError):
+        return True
+    return True
+
+
+def recover_interrupted(study) -> int:
+    """Mark trials left running by dead local processes as failed and queue their values again."""
+    optuna = _optuna()
+    n = 0
+    for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
+        worker = t.user_attrs.get("worker")
+        if worker is None or _alive(str(worker)):
+            continue
+        study._storage.set_trial_user_attr(t._trial_id, "interrupted", True)
+        study._storage.set_trial_state_values(t._trial_id, optuna.trial.TrialState.FAIL)
+        if t.params:
+            study.enqueue_trial(dict(t.params), user_attrs={"retry_of": t.number}, skip_if_exists=False)
+        n += 1
+    return n
+
+
+def counted(study) -> int:
+    """Trials that use up the budget: finished, failed (not interrupted) and running."""
+    optuna = _optuna()
+    S = optuna.trial.TrialState
+    n = 0
+    for t in study.get_trials(deepcopy=False, states=(S.COMPLETE, S.FAIL, S.RUNNING, S.PRUNED)):
+        if t.state == S.FAIL and t.user_attrs.get("interrupted"):
+            continue
+        n += 1
+    return n
+
+
+def evaluate_point(problem: TuneProblem, values: dict[str, Any], run_dir: Path, executor) -> TrialRecord:
+    """Run the base study with ``values`` on every case in ``run_dir``; its evaluation.
+
+    A combination of values that does not build a case is a failed point (its reason kept).
+    """
+    from awdcli.study.engine import run_study
+    from awdcli.study.load import prepare_study
+
+    t0 = time.perf_counter()
+    try:
+        prepared = prepare_study(problem.source.study, runner=problem.runner, values=values,
+                                 metrics=problem.metrics)
+    except InputError as exc:
+        ev = Evaluation([math.nan] * len(problem.objectives), [math.nan] * len(problem.constraints),
+                        [UNKNOWN_VIOLATION] * len(problem.constraints), f"invalid case: {exc.one_line()}")
+        return TrialRecord(None, values, ev, run_dir, [], time.perf_counter() - t0)
+    res = run_study(prepared, run_dir, executor, progress=False, figures=False)
+    ev = evaluate(problem, res.summary)
+    first = prepared.cases[0].resolved
+    at = {v.path: values.get(v.path, value_at(first, v.path)) for v in problem.variables}
+    return TrialRecord(None, values, ev, run_dir, [c.case_id for c in prepared.cases],
+                       time.perf_counter() - t0, at_paths=at)
+
+
+def run_tune(problem: TuneProblem, out: Path, make_executor: Callable[[int], Any], slots: int,
+             progress=None, on_trial: Optional[Callable[[], None]] = None, study=None) -> TuneRun:
+    """Search until the budget is used (trials over every worker, or this command's wall time).
+
+    Parameters
+    ----------
+    make_executor : callable
+        ``make_executor(slots)`` returns a fresh study executor with that many slots.
+    slots : int
+        Cases that may run at once; trials run side by side when a trial has fewer cases.
+    progress : TuneProgress, optional
+        Receives every finished trial.
+    on_trial : callable, optional
+        Called (under a lock) after every finished trial, e.g. to rewrite the tables.
+    study : optuna.Study, optional
+        The study of ``out`` when already opened (:func:`open_study`).
+    """
+    optuna = _optuna()
+    t0 = time.monotonic()  # the wall-time budget counts from here (references included)
+    out.mkdir(parents=True, exist_ok=True)
+    study = study if study is not None else open_study(problem, out)
+    recover_interrupted(study)
+    result = TuneRun(out)
+    for name, values in problem.tune.references.items():
+        rec = evaluate_point(problem, dict(values), out / "references" / name, make_executor(slots))
+        rec.name = name
+        result.references.append(rec)
+        if progress is not None:
+            progress.reference(rec)
+    n_cases = max(len(problem.base.cases), 1)
+    side_by_side = max(1, slots // n_cases)
+    per_trial = max(1, slots // side_by_side)
+    budget = problem.tune.budget
+    dists = distributions(problem)
+    lock = threading.Lock()
+    stop = {"why": None}
+
+    def claim():
+        with lock:
+            if stop["why"]:
+                return None
+            if budget.wall_time_s is not None and time.monotonic() - t0 > budget.wall_time_s:
+                stop["why"] = "wall time"
+                return None
+            if counted(study) >= budget.trials:
+                stop["why"] = "trials"
+                return None
+            trial = study.ask(dists)
+            trial.set_user_attr("worker", _worker_id())
+            result.started += 1
+            return trial
+
+    def worker() -> None:
+        while True:
+            trial = claim()
+            if trial is None:
+                return
+            values = trial_values(problem, trial.params)
+            rec = evaluate_point(problem, values, out / "trials" / values_digest(values),
+                                 make_executor(per_trial))
+            rec.number = trial.number
+            _tell(study, trial, problem, rec, optuna)
+            with lock:
+                if progress is not None:
+                    progress.trial_done(rec, study)
+                if on_trial is not None:
+                    on_trial()
+
+    if side_by_side == 1:
+        worker()
+    else:
+        threads = [threading.Thread(target=worker, daemon=True) for _ in range(side_by_side)]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+    result.stopped_by = stop["why"] or "trials"
+    return result
+
+
+def _tell(study, trial, problem: TuneProblem, rec: TrialRecord, optuna) -> None:
+    """Store the trial's result (one user attribute: few database commits) and tell Optuna."""
+    ev = rec.evaluation
+    violations = [v if math.isfinite(v) else UNKNOWN_VIOLATION for v in ev.violations]
+    result = {
+        "values": canonical(rec.values),
+        "run_dir": str(rec.run_dir),
+        "case_ids": rec.case_ids,
+        "objectives": ev.objectives,
+        "constraint_values": ev.constraint_values,
+        "violations": violations,
+        "feasible": ev.feasible,
+        "wall_time_s": rec.wall_time_s,
+        "error": ev.error,
+    }
+    trial.set_user_attr("result", _finite_or_none(result))
+    failed = ev.error is not None or not all(math.isfinite(x) for x in ev.objectives)
+    if problem.constraints and not failed and _new_constraint_api():
+        for c, v in zip(problem.constraints, violations):
+            trial.set_constraint(c.label, v)
+    if failed:
+        study.tell(trial, state=optuna.trial.TrialState.FAIL)
+    else:
+        study.tell(trial, ev.objectives)
+
+
+def _finite_or_none(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _finite_or_none(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_finite_or_none(x) for x in v]
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v

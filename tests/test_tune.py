@@ -231,6 +231,8 @@ def test_tune_file_with_fluid_variable_and_references_writes_valid_best_files(tm
         "    - {path: fluids.centre.nominal_viscosity_m2_per_s, low: 0.01, high: 3.0, scale: log}\n"
         "  objectives:\n    - {metric: max_drawbar_pull_N, goal: maximize, reduce: min}\n"
         "  references:\n    A: {fluid: A}\n    D: {fluid: D}\n"
+        "    B at 1: {fluids.centre.nominal_viscosity_m2_per_s: 1.0}\n"
+        "  start: [{fluids.centre.nominal_viscosity_m2_per_s: 1.0}]\n"
         "  budget: {trials: 4, seed: 3}\n")
     out = tmp_path / "o"
     runner = "test_tune:viscosity_run_case"
@@ -242,6 +244,14 @@ def test_tune_file_with_fluid_variable_and_references_writes_valid_best_files(tm
     assert refs["D"]["fluids.centre.nominal_viscosity_m2_per_s"] == 0.001
     # the references' objective from the runner's law: each wheel's force grows by 500 N a decade
     assert refs["A"]["min_max_drawbar_pull_N"] - refs["D"]["min_max_drawbar_pull_N"] == pytest.approx(4 * 1500.0, rel=0.01)
+    # the start point is trial 0: fluid B with fluid A's nu0 scores as A under this runner
+    trials = pd.read_csv(out / "trials.csv")
+    assert trials.loc[0, "fluids.centre.nominal_viscosity_m2_per_s"] == 1.0
+    assert trials.loc[0, "min_max_drawbar_pull_N"] == pytest.approx(refs["A"]["min_max_drawbar_pull_N"])
+    # ... and has the cases of the reference at the same values: taken over, not computed again
+    ref_case = json.loads((out / "references" / "B-at-1" / "cases" / "clay" / "result.json").read_text())
+    trial_case = json.loads((out / trials.loc[0, "run_dir"] / "cases" / "clay" / "result.json").read_text())
+    assert trial_case["hash"] == ref_case["hash"] and trial_case["wall_time_s"] == ref_case["wall_time_s"]
     best = out / "best"
     r = invoke("validate", best / "fluid_centre.yaml", best / "study.yaml")
     assert r.exit_code == 0, r.stderr

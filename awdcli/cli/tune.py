@@ -94,16 +94,13 @@ def register(app: typer.Typer) -> None:
         out_dir.mkdir(parents=True, exist_ok=True)
         study = open_study(problem, out_dir)
         prog = TuneProgress(problem, already=counted(study), enabled=not quiet)
-        refs: list = []
-
-        def tables() -> None:
-            write_tables(problem, study, out_dir, refs)
+        def tables(run) -> None:
+            write_tables(problem, study, out_dir, run.references)
 
         try:
             run = run_tune(problem, out_dir, new_executor, slots, progress=prog, on_trial=tables, study=study)
         finally:
             prog.close()
-        refs.extend(run.references)
         res = write_all(problem, study, out_dir, run.references, figures=not no_figures)
         done = res.trials[res.trials["state"] == "complete"]
         best = None if res.best is None else {k: _clean(v) for k, v in res.best.items()}

@@ -21,8 +21,16 @@ from awdcli.study.figures import split_unit
 from awdcli.tune.problem import TuneProblem
 
 
+#: Units of variable paths that the metric names' suffixes do not cover.
+_PATH_UNITS = [("_m2_per_s", "m²/s"), ("_per_s", "1/s"), ("_kg_per_m3", "kg/m³"), ("_per_K", "1/K")]
+
+
 def _axis_label(name: str, goal: Optional[str] = None) -> str:
     text, unit = split_unit(name)
+    for suffix, u in _PATH_UNITS:
+        if name.endswith(suffix):
+            text, unit = name[: -len(suffix)].replace("_", " "), u
+            break
     lab = f"{text} [{unit}]"
     if goal:
         lab += "  (maximised)" if goal == "maximize" else "  (minimised)"
@@ -58,11 +66,11 @@ def pareto_figure(problem: TuneProblem, trials: pd.DataFrame, front: pd.DataFram
     else:
         var = problem.variables[0]
         xname, yname = var.label, objs[0].label
-        ax.set_xlabel(_axis_label(var.path.rsplit(".", 1)[-1]) + ("" if var.type != "categorical" else ""))
+        ax.set_xlabel(_axis_label(var.path.rsplit(".", 1)[-1]) + f"\n{var.label}")
         ax.set_ylabel(_axis_label(objs[0].metric, objs[0].goal) + f" — {objs[0].reduce}")
         if var.scale == "log":
             ax.set_xscale("log")
-        title = f"{objs[0].label} against {var.label}"
+        title = f"{objs[0].label} against the variable"
     cat = not (_numeric(done[xname]) if len(done) else True)
     order: list[str] = []
     if cat:
@@ -119,9 +127,12 @@ def convergence_figure(problem: TuneProblem, trials: pd.DataFrame, refs: pd.Data
             ax.scatter(infeas["trial"], infeas[o.label], s=24, marker="x", color="tab:red",
                        label="infeasible trial", zorder=3)
         if len(feas):
-            vals = feas[o.label].to_numpy(dtype=float)
-            run = np.maximum.accumulate(vals) if o.goal == "maximize" else np.minimum.accumulate(vals)
-            ax.step(feas["trial"], run, where="post", color="tab:green", lw=1.6, label="best feasible so far")
+            sign = 1.0 if o.goal == "maximize" else -1.0
+            vals = np.where(done["feasible"], sign * done[o.label].to_numpy(dtype=float), -np.inf)
+            run = sign * np.maximum.accumulate(vals)
+            ok = np.isfinite(run)
+            ax.step(done["trial"][ok], run[ok], where="post", color="tab:green", lw=1.6,
+                    label="best feasible so far")
         for _, r in refs.iterrows():
             y = r.get(o.label)
             if y is None or y != y:

@@ -125,6 +125,15 @@ def build_problem(source: TuneSource, runner: Runner = DEFAULT_RUNNER) -> TunePr
     for i, var in enumerate(tune.variables):
         for value in _variable_values(var):
             check_values(source.study, {var.path: value}, file, f"tune.variables[{i}].path")
+    by_name = {v.label: v for v in tune.variables} | {v.path: v for v in tune.variables}
+    for i, point in enumerate(tune.start):
+        for key, value in point.items():
+            var = by_name[key]
+            ok = (value in (var.choices or [])) if var.type == "categorical" else (
+                isinstance(value, (int, float)) and not isinstance(value, bool) and var.low <= value <= var.high)
+            if not ok:
+                raise InputError(f"{value!r} is outside the variable's range or choices", file,
+                                 f"tune.start[{i}].{key}")
     for what, items in (("objectives", tune.objectives), ("constraints", tune.constraints)):
         for i, item in enumerate(items):
             try:

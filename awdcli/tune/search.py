@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import socket
 import threading
 import time
@@ -60,7 +61,11 @@ class TuneRun:
 
 
 def _optuna():
-    import optuna
+    try:
+        import optuna
+    except ImportError:
+        raise InputError("awdcli tune needs the optional extra: pip install 'awdcli[tune]'",
+                         "<command line>", "tune") from None
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
@@ -139,11 +144,31 @@ def open_study(problem: TuneProblem, out: Path):
     found = study.user_attrs.get("signature")
     if found is None:
         study.set_user_attr("signature", sig)
-        study.set_user_attr("variables", [v.label for v in problem.variables])
+        for point in start_points(problem):
+            study.enqueue_trial(point, user_attrs={"start": True})
     elif found != sig:
         raise InputError("holds a search of a different tune or base study (use another --out)",
                          out / STORAGE, "tune")
     return study
+
+
+def start_points(problem: TuneProblem) -> list[dict[str, Any]]:
+    """The tune's start points as Optuna parameters (by label; a variable not given takes the
+    middle of its range, or its first choice)."""
+    out = []
+    for point in problem.tune.start:
+        params = {}
+        for v in problem.variables:
+            x = point.get(v.label, point.get(v.path))
+            if x is None:
+                if v.type == "categorical":
+                    x = (v.choices or [None])[0]
+                else:
+                    x = math.sqrt(v.low * v.high) if v.scale == "log" else 0.5 * (v.low + v.high)
+                    x = int(round(x)) if v.type == "int" else x
+            params[v.label] = x
+        out.append(params)
+    return out
 
 
 def _connect(db: Path):
@@ -218,6 +243,7 @@ def evaluate_point(problem: TuneProblem, values: dict[str, Any], run_dir: Path, 
         ev = Evaluation([math.nan] * len(problem.objectives), [math.nan] * len(problem.constraints),
                         [UNKNOWN_VIOLATION] * len(problem.constraints), f"invalid case: {exc.one_line()}")
         return TrialRecord(None, values, ev, run_dir, [], time.perf_counter() - t0)
+    share_cached_cases(prepared, run_dir, run_dir.parent.parent)
     res = run_study(prepared, run_dir, executor, progress=False, figures=False)
     ev = evaluate(problem, res.summary)
     first = prepared.cases[0].resolved
@@ -226,8 +252,53 @@ def evaluate_point(problem: TuneProblem, values: dict[str, Any], run_dir: Path, 
                        time.perf_counter() - t0, at_paths=at)
 
 
+def share_cached_cases(prepared, run_dir: Path, out: Path) -> int:
+    """Copy into ``run_dir`` the stored cases of other trials and references of ``out`` with
+    the same content hash (a trial at a reference's values computes nothing); returns how many.
+
+    A case is taken only when complete (``result.json`` with status ok, and its time history);
+    the study engine then finds it in its cache as usual.
+    """
+    import shutil
+
+    from awdcli.study.store import RESULT, RunDir
+
+    here = RunDir(run_dir)
+    wanted = {}
+    for c in prepared.cases:
+        doc = here.read_result(c.case_id)
+        if not (doc and doc.get("hash") == c.case_hash and doc.get("status") == "ok"):
+            wanted[c.case_hash] = c.case_id
+    if not wanted:
+        return 0
+    n = 0
+    for result in list(out.glob(f"trials/*/cases/*/{RESULT}")) + list(out.glob(f"references/*/cases/*/{RESULT}")):
+        if result.parent.parent.parent == run_dir:
+            continue
+        try:
+            doc = json.loads(result.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        cid = wanted.get(doc.get("hash"))
+        if cid is None or doc.get("status") != "ok" or RunDir(result.parent.parent.parent).timeseries_path(
+                result.parent.name) is None:
+            continue
+        target = here.case_dir(cid)
+        shutil.rmtree(target, ignore_errors=True)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = target.with_name(f".{cid}.part")
+        shutil.rmtree(tmp, ignore_errors=True)
+        shutil.copytree(result.parent, tmp)
+        tmp.rename(target)
+        del wanted[doc["hash"]]
+        n += 1
+        if not wanted:
+            break
+    return n
+
+
 def run_tune(problem: TuneProblem, out: Path, make_executor: Callable[[int], Any], slots: int,
-             progress=None, on_trial: Optional[Callable[[], None]] = None, study=None) -> TuneRun:
+             progress=None, on_trial: Optional[Callable[[TuneRun], None]] = None, study=None) -> TuneRun:
     """Search until the budget is used (trials over every worker, or this command's wall time).
 
     Parameters
@@ -239,7 +310,8 @@ def run_tune(problem: TuneProblem, out: Path, make_executor: Callable[[int], Any
     progress : TuneProgress, optional
         Receives every finished trial.
     on_trial : callable, optional
-        Called (under a lock) after every finished trial, e.g. to rewrite the tables.
+        ``on_trial(run)`` is called (under a lock) after every finished trial, e.g. to
+        rewrite the tables (``run.references`` holds the evaluated references).
     study : optuna.Study, optional
         The study of ``out`` when already opened (:func:`open_study`).
     """
@@ -250,7 +322,8 @@ def run_tune(problem: TuneProblem, out: Path, make_executor: Callable[[int], Any
     recover_interrupted(study)
     result = TuneRun(out)
     for name, values in problem.tune.references.items():
-        rec = evaluate_point(problem, dict(values), out / "references" / name, make_executor(slots))
+        folder = re.sub(r"[^A-Za-z0-9.@+-]+", "-", name).strip("-") or "reference"
+        rec = evaluate_point(problem, dict(values), out / "references" / folder, make_executor(slots))
         rec.name = name
         result.references.append(rec)
         if progress is not None:
@@ -292,7 +365,7 @@ def run_tune(problem: TuneProblem, out: Path, make_executor: Callable[[int], Any
                 if progress is not None:
                     progress.trial_done(rec, study)
                 if on_trial is not None:
-                    on_trial()
+                    on_trial(result)
 
     if side_by_side == 1:
         worker()

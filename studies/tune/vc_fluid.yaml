@@ -5,7 +5,8 @@ description: >
   maximise the mean maximum drawbar pull over clay, loam and sand (tyres at 1 bar) while
   the understeer gradient of a 75 km/h ramp steer on clay stays within -0.1..0.1 deg/g.
   The fluid is fluid A with nu0 free on a log scale from 3,000 to 10,000,000 cSt; the
-  thesis's fluids A-D are evaluated on the same objective for comparison. The towing force
+  search starts at fluid A's nu0, and the thesis's fluids A-D are evaluated on the same
+  objective for comparison (the first trial takes fluid A's computed cases). The towing force
   grows at 1000 N/s (the thesis's 500 N/s changes the maximum pull by 0.2 % on clay and
   halves the test time). Run with: awdcli tune studies/tune/vc_fluid.yaml --out
   runs/tune-vc-fluid --jobs 2
@@ -33,6 +34,8 @@ tune:
     - {metric: max_drawbar_pull_N, goal: maximize, reduce: mean, where: {manoeuvre_type: drawbar_pull}}
   constraints:
     - {metric: understeer_gradient_deg_per_g, min: -0.1, max: 0.1, where: {manoeuvre_type: ramp_steer}}
+  start:
+    - {fluids.centre.nominal_viscosity_m2_per_s: 1.0}   # fluid A's nu0: the search starts at the best library fluid
   references:
     A: {fluid: A}
     B: {fluid: B}

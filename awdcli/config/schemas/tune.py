@@ -163,6 +163,10 @@ class TuneConfig(Model):
     constraints: list[ConstraintConfig] = Field(default_factory=list)
     budget: BudgetConfig = BudgetConfig()
     sampler: SamplerConfig = SamplerConfig()
+    start: list[dict[str, Scalar]] = Field(
+        default_factory=list,
+        description="points evaluated first (a current design), each {variable name or path: value}; "
+        "queued when the search is created")
     references: dict[str, dict[str, Any]] = Field(
         default_factory=dict,
         description="named comparison points: case keys or dotted paths set on the base study "
@@ -181,6 +185,11 @@ class TuneConfig(Model):
         for i, p in enumerate(paths):
             if p in paths[:i]:
                 raise ValueError(f"variables[{i}].path: {p!r} is tuned twice")
+        names = {v.label for v in self.variables} | set(paths)
+        for i, point in enumerate(self.start):
+            bad = [k for k in point if k not in names]
+            if bad:
+                raise ValueError(f"start[{i}]: {bad[0]!r} is not a variable")
         return self
 
 

@@ -298,3 +298,32 @@ def test_two_objectives_use_nsga2_and_the_front_is_not_dominated(tmp_path):
         strictly = (objs[:, 0] > f["mean_max_speed_kmh"]) | (objs[:, 1] < f["max_max_acceleration_mps2"])
         assert not (better & strictly).any()
     assert 1 <= len(front) <= len(trials)
+
+
+def test_help_has_an_example_and_bad_flags_exit_2(tmp_path):
+    r = invoke("tune", "--help")
+    assert r.exit_code == 0 and "Example: awdcli tune" in r.stdout
+    p = write(tmp_path)
+    for args in (["--jobs", "0"], ["--format", "xml"], ["--scheduler", "tcp://x:1"], ["--runner", "nomodule_xyz:run"]):
+        r = invoke("tune", p, "--out", tmp_path / "o", *args)
+        assert r.exit_code == 2 and r.stderr.startswith("error: <command line>: "), (args, r.stderr)
+    assert not (tmp_path / "o").exists()
+
+
+def pid_run_case(case):
+    """The worker's process id as the speed: which process computed a case."""
+    t = np.linspace(0.0, 1.0, 3)
+    x = float(case.manoeuvre.speed_kmh)
+    return pd.DataFrame({"time_s": t, "speed_kmh": np.full(3, float(os.getpid())), "ax_mps2": np.full(3, x)})
+
+
+def test_jobs_2_keeps_its_two_worker_processes_over_the_trials(tmp_path):
+    out = tmp_path / "o"
+    r = invoke("tune", write(tmp_path, trials=4), "--out", out, "-j", "2", "--runner", "test_tune:pid_run_case",
+               "-q", "--no-figures")
+    assert r.exit_code == 0, r.stderr
+    trials = pd.read_csv(out / "trials.csv")
+    pids = set()
+    for d in trials["run_dir"]:
+        pids |= set(pd.read_csv(out / d / "summary.csv")["max_speed_kmh"].astype(int))
+    assert len(pids) <= 2 and os.getpid() not in pids  # computed in two workers, started once

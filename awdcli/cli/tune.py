@@ -54,7 +54,7 @@ def register(app: typer.Typer) -> None:
         quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display."),
     ) -> None:
         from awdcli.config.tuning import load_tune
-        from awdcli.study.executors import ProcessExecutor, default_jobs, make_executor
+        from awdcli.study.executors import ProcessExecutor, SerialExecutor, default_jobs, make_executor
         from awdcli.study.runner import load_runner
         from awdcli.tune.problem import build_problem
         from awdcli.tune.progress import TuneProgress
@@ -81,15 +81,14 @@ def register(app: typer.Typer) -> None:
             probe.client.close()
         else:
             slots = default_jobs() if jobs is None else jobs
-        n_cases = len(problem.base.cases)
 
-        side_by_side = slots // max(n_cases, 1) > 1
+        # local: one pool of worker processes for the whole search (trials run side by side
+        # in threads share it); Dask: a client per trial
+        shared = None if executor == "dask" else (
+            ProcessExecutor(slots, keep_pool=True) if slots > 1 else SerialExecutor())
 
         def new_executor(n: int):
-            if executor == "dask":
-                return make_executor("dask", None, scheduler)
-            # trials side by side run in threads: their cases need processes of their own
-            return ProcessExecutor(n) if side_by_side else make_executor("local", n, None)
+            return make_executor("dask", None, scheduler) if shared is None else shared
 
         out_dir.mkdir(parents=True, exist_ok=True)
         study = open_study(problem, out_dir)
@@ -101,6 +100,8 @@ def register(app: typer.Typer) -> None:
             run = run_tune(problem, out_dir, new_executor, slots, progress=prog, on_trial=tables, study=study)
         finally:
             prog.close()
+            if shared is not None and hasattr(shared, "close"):
+                shared.close()
         res = write_all(problem, study, out_dir, run.references, figures=not no_figures)
         done = res.trials[res.trials["state"] == "complete"]
         best = None if res.best is None else {k: _clean(v) for k, v in res.best.items()}

@@ -41,20 +41,40 @@ class SerialExecutor:
 
 
 class ProcessExecutor:
-    """Runs the cases in ``jobs`` local worker processes (spawned, so any platform)."""
+    """Runs the cases in ``jobs`` local worker processes (spawned, so any platform).
+
+    With ``keep_pool`` the workers outlive a call of :meth:`run` and serve the next ones
+    (also calls from several threads at once), until :meth:`close`: a search that runs many
+    small studies pays the start of its workers once.
+    """
 
     name = "local"
 
-    def __init__(self, jobs: int):
+    def __init__(self, jobs: int, keep_pool: bool = False):
         if jobs < 1:
             raise InputError(f"must be >= 1, got {jobs}", "<command line>", "--jobs")
         self.slots = jobs
+        self.keep_pool = keep_pool
+        self._pool: ProcessPoolExecutor | None = None
+
+    def _new_pool(self, n: int, ctx) -> ProcessPoolExecutor:
+        if not self.keep_pool:
+            return ProcessPoolExecutor(max_workers=min(self.slots, n), mp_context=ctx)
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(max_workers=self.slots, mp_context=ctx)
+        return self._pool
+
+    def close(self) -> None:
+        """Stop the kept workers (a no-op without ``keep_pool``)."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
 
     def run(self, tasks: Sequence[CaseTask]) -> Iterator[CaseOutcome]:
         if not tasks:
             return
         ctx = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(max_workers=min(self.slots, len(tasks)), mp_context=ctx)
+        pool = self._new_pool(len(tasks), ctx)
         pending: dict[Future, CaseTask] = {}
         queue = list(tasks)
         broken = False
@@ -84,12 +104,14 @@ class ProcessExecutor:
                     # a worker died: every case in flight is suspect; run each alone so only
                     # the one that kills its worker is failed, then go on in a fresh pool
                     pool.shutdown(wait=False, cancel_futures=True)
+                    if self._pool is pool:
+                        self._pool = None
                     suspects += [pending.pop(f) for f in list(pending)]
                     rest = list(queue)
                     queue.clear()
                     for task in suspects:
                         yield _isolated(task, ctx)
-                    yield from ProcessExecutor(self.slots).run(rest)
+                    yield from (self if self.keep_pool else ProcessExecutor(self.slots)).run(rest)
                     return
                 refill()
         except KeyboardInterrupt:
@@ -97,7 +119,13 @@ class ProcessExecutor:
             broken = True
             raise
         finally:
-            pool.shutdown(wait=not broken, cancel_futures=True)
+            if not self.keep_pool or broken:
+                pool.shutdown(wait=not broken, cancel_futures=True)
+                if self._pool is pool:
+                    self._pool = None
+            else:
+                for fut in pending:  # a consumer that stopped early: drop its queued cases
+                    fut.cancel()
 
 
 def _terminate(pool: ProcessPoolExecutor) -> None:

@@ -3,9 +3,10 @@
 * ``fluid_<position>.yaml`` (``kind: fluid``) for every visco position whose fluid a
   variable changes (a fluid field, or the choice of a fluid file);
 * ``device_<position>.yaml`` (``kind: device``) likewise for devices;
-* ``study.yaml``: the base study with the best values, the written fluid and device files
-  referenced per position, every other value (layout, split, manoeuvre ...) set in the base
-  case; ``awdcli run best/study.yaml`` runs it;
+* ``study.yaml``: the base study with the best values: the written fluid and device files
+  referenced per position, a tuned layout (split, unit types) written out in full, every
+  other value (manoeuvre, vehicle ...) set in the base case; ``awdcli run best/study.yaml``
+  runs it;
 * ``best.json``: the trial number, its values, objectives and constraint values.
 
 Every file passes ``awdcli validate``.  When the study's matrix varies the fluid or device
@@ -65,6 +66,12 @@ def _absolute_case(raw: Mapping[str, Any], base_dir: Path | None) -> dict:
     return out
 
 
+def _without_none(d: Any) -> Any:
+    if isinstance(d, dict):
+        return {k: _without_none(v) for k, v in d.items() if v is not None}
+    return d
+
+
 def _touched(values: Mapping[str, Any], section: str, case_key: str, positions: list[str]) -> list[str]:
     if case_key in values or section in values:
         return list(positions)
@@ -99,6 +106,11 @@ def write_best(problem: TuneProblem, row: Mapping[str, Any], out: Path) -> Path:
             base[section] = {**dict(base[section] or {}), pos: fname}
             for p in [p for p in rest if p == case_key or p == section or p.startswith(f"{section}.{pos}.")]:
                 rest.pop(p)
+    laid = [p for p in rest if p == "layout" or p.startswith("layout.")]
+    if laid:  # the tuned layout written out in full (split, units, their devices and fluids)
+        base["layout"] = _without_none(input_dict(case.layout))
+        for p in laid:
+            rest.pop(p)
     if rest:
         base = apply_point(base, CasePoint(tuple(rest.items())), CASE_FIELDS)
     doc: dict[str, Any] = {

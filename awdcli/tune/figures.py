@@ -37,6 +37,13 @@ def _axis_label(name: str, goal: Optional[str] = None) -> str:
     return lab
 
 
+def _objective_label(o) -> str:
+    """``traction: mean max drawbar pull [N] (maximised)``."""
+    text, unit = split_unit(o.metric)
+    head = f"{o.name}: " if o.name else ""
+    return f"{head}{o.reduce} {text} [{unit}]  ({'maximised' if o.goal == 'maximize' else 'minimised'})"
+
+
 def _plt():
     import matplotlib
 
@@ -60,17 +67,17 @@ def pareto_figure(problem: TuneProblem, trials: pd.DataFrame, front: pd.DataFram
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
     if len(objs) >= 2:
         xname, yname = objs[0].label, objs[1].label
-        ax.set_xlabel(_axis_label(objs[0].metric if not objs[0].name else xname, objs[0].goal))
-        ax.set_ylabel(_axis_label(objs[1].metric if not objs[1].name else yname, objs[1].goal))
+        ax.set_xlabel(_objective_label(objs[0]))
+        ax.set_ylabel(_objective_label(objs[1]))
         title = "Pareto front"
     else:
         var = problem.variables[0]
         xname, yname = var.label, objs[0].label
         ax.set_xlabel(_axis_label(var.path.rsplit(".", 1)[-1]) + f"\n{var.label}")
-        ax.set_ylabel(_axis_label(objs[0].metric, objs[0].goal) + f" — {objs[0].reduce}")
+        ax.set_ylabel(_objective_label(objs[0]))
         if var.scale == "log":
             ax.set_xscale("log")
-        title = f"{objs[0].label} against the variable"
+        title = f"{objs[0].label} against {var.name or var.path.rsplit('.', 1)[-1]}"
     cat = not (_numeric(done[xname]) if len(done) else True)
     order: list[str] = []
     if cat:
@@ -140,9 +147,13 @@ def convergence_figure(problem: TuneProblem, trials: pd.DataFrame, refs: pd.Data
             ax.axhline(y, color="black", ls="--", lw=0.7, alpha=0.7)
             ax.annotate(str(r["reference"]) + ("" if r["feasible"] else " (infeasible)"), (1.0, y),
                         xycoords=("axes fraction", "data"), fontsize=8, ha="left", va="center")
-        ax.set_ylabel(_axis_label(o.metric, o.goal) + f"\n{o.reduce}", fontsize=9)
+        ax.set_title(_objective_label(o), fontsize=9)
+        ax.set_ylabel(f"{o.reduce} [{split_unit(o.metric)[1]}]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8, loc="best")
+    from matplotlib.ticker import MaxNLocator
+
+    axes[-1, 0].xaxis.set_major_locator(MaxNLocator(integer=True))
     axes[-1, 0].set_xlabel("trial number [-]")
-    axes[0, 0].set_title(f"{problem.name}: convergence ({len(done)} finished trials)")
+    fig.suptitle(f"{problem.name}: convergence ({len(done)} finished trials)")
     return save_figure(fig, path)

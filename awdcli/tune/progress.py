@@ -77,7 +77,7 @@ class TuneProgress:
     def _best_text(self) -> str:
         if self.best is None:
             return "-"
-        return f"{self.best:.6g}" if len(self.problem.objectives) == 1 else f"{int(self.best)} on the front"
+        return f"{self.best:.6g}" if len(self.problem.objectives) == 1 else f"front of {int(self.best)}"
 
     def reference(self, rec) -> None:
         """Report an evaluated reference."""
@@ -105,7 +105,10 @@ class TuneProgress:
                 better = self.best is None or (v > self.best if objs[0].goal == "maximize" else v < self.best)
                 self.best = v if better else self.best
             else:
-                self.best = float((self.best or 0) + 1)
+                try:
+                    self.best = float(len(study.best_trials))  # the feasible Pareto front
+                except (ValueError, RuntimeError):
+                    self.best = None
         if not self.enabled:
             return
         share = f"{self.feasible}/{self.finished}" if self.finished else "-"

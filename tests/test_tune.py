@@ -22,6 +22,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from awdcli.cli.app import app
@@ -327,3 +329,75 @@ def test_jobs_2_keeps_its_two_worker_processes_over_the_trials(tmp_path):
     for d in trials["run_dir"]:
         pids |= set(pd.read_csv(out / d / "summary.csv")["max_speed_kmh"].astype(int))
     assert len(pids) <= 2 and os.getpid() not in pids  # computed in two workers, started once
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.floats(-1e3, 1e3), st.floats(-1e3, 1e3)), min_size=1, max_size=25),
+       st.sampled_from(["maximize", "minimize"]), st.sampled_from(["maximize", "minimize"]))
+def test_pareto_mask_keeps_exactly_the_non_dominated_points(points, g0, g1):
+    from awdcli.tune.tables import pareto_mask
+
+    v = np.array(points, dtype=float)
+    keep = pareto_mask(v, [g0, g1])
+    s = np.array([1.0 if g0 == "maximize" else -1.0, 1.0 if g1 == "maximize" else -1.0])
+    x = v * s  # all maximised
+    for i in range(len(x)):
+        dominated = any(np.all(x[j] >= x[i]) and np.any(x[j] > x[i]) for j in range(len(x)))
+        assert keep[i] == (not dominated)
+    assert keep.any()  # a finite set always has a front
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6), st.sampled_from(["linear", "log"]))
+def test_variable_bounds_are_accepted_exactly_when_ordered(low, high, scale):
+    from pydantic import ValidationError
+
+    from awdcli.config.schemas.tune import VariableConfig
+
+    ok = low < high and (scale == "linear" or low > 0)
+    try:
+        VariableConfig(path="manoeuvre.speed_kmh", low=low, high=high, scale=scale)
+    except ValidationError as exc:
+        assert not ok, exc
+        assert ("wrong way round" in str(exc)) == (not low < high)
+    else:
+        assert ok
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-100, 100), min_size=1, max_size=6), st.floats(-50, 50), st.floats(0, 50))
+def test_constraint_all_is_feasible_exactly_when_every_case_is_within_the_bounds(xs, lo, width):
+    """Violation of reduce 'all' = worst distance outside [lo, hi] over the cases (<= 0 inside)."""
+    from awdcli.config.schemas.tune import ConstraintConfig
+    from awdcli.tune.problem import Evaluation, evaluate
+
+    hi = lo + width + 1e-3
+    ids = [f"c{i}" for i in range(len(xs))]
+
+    class _P:  # the parts of a TuneProblem that evaluate() reads
+        objectives = []
+        constraints = [ConstraintConfig(metric="max_speed_kmh", min=lo, max=hi)]
+        rows = [{"case_id": c} for c in ids]
+
+    summary = pd.DataFrame({"case_id": ids, "status": "ok", "max_speed_kmh": xs})
+    ev: Evaluation = evaluate(_P(), summary)  # type: ignore[arg-type]
+    worst = max(max(x - hi, lo - x) for x in xs)
+    assert ev.violations[0] == pytest.approx(worst)
+    assert ev.feasible == all(lo <= x <= hi for x in xs)
+
+
+@pytest.mark.slow
+def test_dask_executor_gives_the_local_search(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    p = write(tmp_path, trials=4, seed=5)
+    r = invoke("tune", p, "--out", tmp_path / "local", "-j", "1", "--runner", RUNNER, "-q", "--no-figures")
+    assert r.exit_code == 0, r.stderr
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None, silence_logs=40) as cluster:
+        r = invoke("tune", p, "--out", tmp_path / "dask", "--executor", "dask", "--scheduler",
+                   cluster.scheduler_address, "--runner", RUNNER, "-q", "--no-figures")
+    assert r.exit_code == 0, r.stderr
+    cols = ["trial", "manoeuvre.speed_kmh", "manoeuvre.towing_force_rate_N_per_s", "mean_max_speed_kmh"]
+    a = pd.read_csv(tmp_path / "local" / "trials.csv")[cols]
+    b = pd.read_csv(tmp_path / "dask" / "trials.csv")[cols]
+    pd.testing.assert_frame_equal(a, b)

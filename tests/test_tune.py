@@ -401,3 +401,51 @@ def test_dask_executor_gives_the_local_search(tmp_path):
     a = pd.read_csv(tmp_path / "local" / "trials.csv")[cols]
     b = pd.read_csv(tmp_path / "dask" / "trials.csv")[cols]
     pd.testing.assert_frame_equal(a, b)
+
+
+def test_categorical_fluid_file_and_integer_plate_count_give_fluid_and_device_files(tmp_path):
+    (tmp_path / "t.yaml").write_text(
+        "kind: study\nname: vc-choice\nbase:\n  vehicle: defender110\n  soil: clay\n  layout: O-VC-O\n"
+        "  manoeuvre: {type: drawbar_pull}\n"
+        "tune:\n  variables:\n    - {path: fluid, choices: [D, A, C]}\n"
+        "    - {path: devices.centre.inner_plate.count, type: int, low: 20, high: 30}\n"
+        "  objectives:\n    - {metric: max_drawbar_pull_N, goal: maximize}\n"
+        "  sampler: {startup_trials: 3}\n  budget: {trials: 6, seed: 2}\n")
+    out = tmp_path / "o"
+    r = invoke("tune", tmp_path / "t.yaml", "--out", out, "-j", "1", "--runner", "test_tune:viscosity_run_case",
+               "-q", "--no-figures", "--format", "json")
+    assert r.exit_code == 0, r.stderr
+    best = json.loads(r.stdout)["best"]
+    import yaml
+
+    from awdcli.config import load_fluid
+
+    fluid = yaml.safe_load((out / "best" / "fluid_centre.yaml").read_text())
+    device = yaml.safe_load((out / "best" / "device_centre.yaml").read_text())
+    assert fluid["nominal_viscosity_m2_per_s"] == load_fluid(best["fluid"]).nominal_viscosity_m2_per_s
+    assert device["kind"] == "device" and device["inner_plate"]["count"] == best["devices.centre.inner_plate.count"]
+    assert isinstance(device["inner_plate"]["count"], int)
+    trials = pd.read_csv(out / "trials.csv")
+    # the runner rewards the stiffest fluid: the best trial has the best choice among those tried
+    assert best["fluid"] == min(set(trials["fluid"]), key="ACD".index)
+    r = invoke("validate", out / "best" / "fluid_centre.yaml", out / "best" / "device_centre.yaml",
+               out / "best" / "study.yaml")
+    assert r.exit_code == 0, r.stderr
+
+
+def test_two_workers_share_one_study_and_its_budget(tmp_path):
+    p = write(tmp_path, trials=6)
+    out = tmp_path / "o"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(TESTS), os.environ.get("PYTHONPATH", "")]),
+               AWDCLI_TEST_SLEEP="0.5")
+    cmd = [sys.executable, "-m", "awdcli", "tune", str(p), "--out", str(out), "-j", "1", "--runner", RUNNER,
+           "--no-figures", "-q"]
+    out.mkdir()
+    procs = [subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for _ in range(2)]
+    for proc in procs:
+        _, err = proc.communicate(timeout=180)
+        assert proc.returncode == 0, err
+    trials = pd.read_csv(out / "trials.csv")
+    assert (trials["state"] == "complete").sum() == 6
+    assert trials["worker"].nunique() == 2  # both took trials of the one study

@@ -133,7 +133,39 @@ def signature(problem: TuneProblem) -> str:
 
 
 def open_study(problem: TuneProblem, out: Path):
-    """Create or load the Optuna study of ``out`` (an InputError when it holds another tune)."""
+    """Create or load the Optuna study of ``out`` (an InputError when it holds another tune).
+
+    Workers starting together create it one after the other (a lock file in ``out``).
+    """
+    with _creation_lock(out):
+        return _open_study(problem, out)
+
+
+class _creation_lock:
+    """An exclusive lock on ``DIR/tune.lock`` while the storage is created (POSIX only)."""
+
+    def __init__(self, out: Path):
+        self.path = out / "tune.lock"
+        self.fh = None
+
+    def __enter__(self):
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - not POSIX
+            return self
+        self.fh = open(self.path, "a+")
+        fcntl.flock(self.fh, fcntl.LOCK_EX)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.fh is not None:
+            import fcntl
+
+            fcntl.flock(self.fh, fcntl.LOCK_UN)
+            self.fh.close()
+
+
+def _open_study(problem: TuneProblem, out: Path):
     optuna = _optuna()
     db = (out / STORAGE).resolve()
     storage = optuna.storages.RDBStorage(f"sqlite:///{db}", engine_kwargs={"creator": lambda: _connect(db)})

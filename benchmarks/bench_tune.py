@@ -3,6 +3,7 @@
 Usage::
 
     python benchmarks/bench_tune.py                     # 16 trials, 2 cases each, 1 s per case
+    python benchmarks/bench_tune.py --trials 8 --case-s 3
     python benchmarks/bench_tune.py --case-s 0 --trials 30
     python benchmarks/bench_tune.py --cases 1 --jobs 1 2
 

@@ -449,3 +449,13 @@ def test_two_workers_share_one_study_and_its_budget(tmp_path):
     trials = pd.read_csv(out / "trials.csv")
     assert (trials["state"] == "complete").sum() == 6
     assert trials["worker"].nunique() == 2  # both took trials of the one study
+
+
+def test_no_feasible_trial_exits_1_without_best_files(tmp_path):
+    cons = "  constraints:\n    - {metric: max_acceleration_mps2, max: 0.1}\n"  # x / 10 >= 0.2
+    out = tmp_path / "o"
+    r = invoke("tune", write(tmp_path, trials=3, constraints=cons), "--out", out, "-j", "1", "--runner", RUNNER,
+               "--no-figures")
+    assert r.exit_code == 1 and "no feasible trial among 3 finished" in r.stderr
+    assert len(pd.read_csv(out / "trials.csv")) == 3 and not (out / "best").exists()
+    assert pd.read_csv(out / "pareto.csv").empty

@@ -459,3 +459,20 @@ def test_no_feasible_trial_exits_1_without_best_files(tmp_path):
     assert r.exit_code == 1 and "no feasible trial among 3 finished" in r.stderr
     assert len(pd.read_csv(out / "trials.csv")) == 3 and not (out / "best").exists()
     assert pd.read_csv(out / "pareto.csv").empty
+
+
+def test_shipped_tune_examples_validate_and_pick_their_samplers():
+    import optuna
+
+    from awdcli.config.tuning import load_tune
+    from awdcli.tune.problem import build_problem
+    from awdcli.tune.search import make_sampler
+
+    root = TESTS.parent / "studies" / "tune"
+    r = invoke("validate", root / "vc_fluid.yaml", root / "split_and_fluid.yaml")
+    assert r.exit_code == 0, r.stderr
+    vc = build_problem(load_tune(root / "vc_fluid.yaml"))
+    assert isinstance(make_sampler(vc), optuna.samplers.TPESampler)
+    assert sorted(vc.tune.references) == ["A", "B", "C", "D"] and len(vc.base.cases) == 4
+    split = build_problem(load_tune(root / "split_and_fluid.yaml"))
+    assert len(split.objectives) == 2 and isinstance(make_sampler(split), optuna.samplers.NSGAIISampler)

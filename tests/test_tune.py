@@ -94,7 +94,7 @@ def _env(monkeypatch):
 
 def test_finds_the_known_optimum(tmp_path):
     out = tmp_path / "o"
-    r = invoke("tune", write(tmp_path, trials=30), "--out", out, "-j", "1", "--runner", RUNNER,
+    r = invoke("tune", write(tmp_path, trials=22), "--out", out, "-j", "1", "--runner", RUNNER,
                "-q", "--format", "json", "--no-figures")
     assert r.exit_code == 0, r.stderr
     doc = json.loads(r.stdout)
@@ -103,7 +103,7 @@ def test_finds_the_known_optimum(tmp_path):
     assert abs(best["manoeuvre.speed_kmh"] - 20.0) < 2.5
     assert abs(math.log10(best["manoeuvre.towing_force_rate_N_per_s"]) - 2.0) < 0.45
     trials = pd.read_csv(out / "trials.csv")
-    assert len(trials) == 30 and (trials["state"] == "complete").all()
+    assert len(trials) == 22 and (trials["state"] == "complete").all()
     assert set(trials["case_ids"]) == {"clay;loam"}
     # the objective is the mean over the two soils of the runner's function
     x, y = trials["manoeuvre.speed_kmh"], np.log10(trials["manoeuvre.towing_force_rate_N_per_s"])

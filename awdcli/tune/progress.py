@@ -80,7 +80,8 @@ class TuneProgress:
         return f"{self.best:.6g}" if len(self.problem.objectives) == 1 else f"front of {int(self.best)}"
 
     def reference(self, rec) -> None:
-        """Report an evaluated reference."""
+        """Report an evaluated reference (the time per trial counts from the last one)."""
+        self.t0 = time.monotonic()
         if not self.enabled:
             return
         objs = ", ".join(f"{o.label} {v:.6g}" for o, v in zip(self.problem.objectives, rec.evaluation.objectives))

@@ -34,7 +34,8 @@ class TuneProgress:
         self.best: Optional[float] = None
         self.enabled = enabled
         self.stream = stream or sys.stderr
-        self.t0 = time.monotonic()
+        self.t0 = time.monotonic()  # start of the trials (after the references)
+        self.t_start = self.t0  # start of the command (the wall-time budget)
         self._progress = None
         self._task = None
         if not enabled:
@@ -64,7 +65,7 @@ class TuneProgress:
         wall = self.problem.tune.budget.wall_time_s
         est = (time.monotonic() - self.t0) / self.done * left
         if wall is not None:
-            est = min(est, max(wall - (time.monotonic() - self.t0), 0.0))
+            est = min(est, max(wall - (time.monotonic() - self.t_start), 0.0))
         return est
 
     @staticmethod

@@ -1,7 +1,7 @@
 """The package's layers import only downwards (docs/architecture.md).
 
 config -> physics (terra, visco, vehicle; drivetrain, which composes visco devices) -> sim
--> manoeuvres, metrics -> study -> sample -> cli.  Foundation modules (errors, outputs,
+-> manoeuvres, metrics -> study -> sample, tune -> cli.  Foundation modules (errors, outputs,
 fit_statistics) sit below everything.  Physics packages do not import each other, except
 the drivetrain, which builds the visco-lock devices into the driveline.
 """
@@ -25,6 +25,7 @@ LAYER = {
     "manoeuvres": 4, "metrics": 4,
     "study": 5,
     "sample": 6,
+    "tune": 6,
     "cli": 7, "__main__": 7,
 }
 #: Imports between packages of the same layer that the architecture allows.

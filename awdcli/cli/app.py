@@ -28,6 +28,7 @@ COMMAND_MODULES: list[str] = [
     "rig",
     "fit_soil",
     "tyre",
+    "tune",
 ]
 
 class OneLineErrorGroup(TyperGroup):

@@ -10,9 +10,9 @@ from awdcli.cli.contract import check_max_cases, error_line, handle_errors
 from awdcli.errors import InputError
 from awdcli.study.matrix import MAX_CASES
 
-HELP = """Validate input files (vehicle, soil, fluid, device, case or study; YAML or TOML).
+HELP = """Validate input files (vehicle, soil, fluid, device, case, study or tune; YAML or TOML).
 
-Each file is loaded with everything it references, overrides applied. A case or study file is checked exactly as `awdcli run` checks it before it simulates: every case of the matrix, the exclusions, metric names, ratings and figures, and whether the simulator can run each case (manoeuvre, inertia, drivetrain). Prints `ok FILE` per valid file on stdout and one `error: FILE: FIELD: problem` line per invalid file on stderr. Exit code 0 when every file is valid, 2 otherwise.
+Each file is loaded with everything it references, overrides applied. A case or study file is checked exactly as `awdcli run` checks it before it simulates: every case of the matrix, the exclusions, metric names, ratings and figures, and whether the simulator can run each case (manoeuvre, inertia, drivetrain); a sample block is expanded into its cases; a tune (a study's tune: block or a tune file) is checked against its study's cases. Prints `ok FILE` per valid file on stdout and one `error: FILE: FIELD: problem` line per invalid file on stderr. Exit code 0 when every file is valid, 2 otherwise.
 
 Example: awdcli validate vehicles/*.yaml soils/clay.yaml studies/quickstart.yaml
 """
@@ -36,9 +36,15 @@ def register(app: typer.Typer) -> None:
         for path in files:
             try:
                 if read_mapping(path).get("kind") in ("case", "study"):
-                    prepare_study_file(path, max_cases=max_cases)
-                else:
-                    load_any(path)
+                    from awdcli.sample.plan import prepare_file
+
+                    prepare_file(path, max_cases=max_cases)
+                model = load_any(path)
+                if getattr(model, "tune", None) is not None:
+                    from awdcli.config.tuning import load_tune
+                    from awdcli.tune.problem import build_problem
+
+                    build_problem(load_tune(path))
             except InputError as exc:
                 bad += 1
                 error_line(exc.one_line() if exc.file else InputError(exc.problem, path, exc.field).one_line())

@@ -308,7 +308,7 @@ def prepare_file(path: str | Path, runner: Runner = DEFAULT_RUNNER,
     """
     study = load_study_or_case(path, max_cases)
     if study.sample is None:
-        return prepare_study(study, runner, output_format, max_cases), None
+        return prepare_study(study, runner, output_format, max_cases=max_cases), None
     s = prepare_sampled(study, runner, output_format)
     return s.study, s.plan
 

@@ -26,6 +26,8 @@ from awdcli.sim.limits import describe_limit_events
 from awdcli.study.tables import ratings_table, summary_table
 
 RESOLVED = "study.resolved.yaml"
+#: The YAML writer of the resolved inputs (libyaml's when installed: the file holds every case).
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
 
 @dataclass
@@ -156,7 +158,7 @@ def _previous_resolved(run: RunDir) -> Optional[dict]:
 def _run_locked(study: PreparedStudy, run: RunDir, executor, force: bool, progress: bool,
                 figures: bool) -> StudyRun:
     run.remove_partial_files()
-    text = yaml.safe_dump(resolved_document(study), sort_keys=False, allow_unicode=True)
+    text = yaml.dump(resolved_document(study), Dumper=_DUMPER, sort_keys=False, allow_unicode=True)
     if not _same_study(_previous_resolved(run), yaml.safe_load(text)):
         run.remove_aggregates()  # tables and charts of another study: stale from now on
     write_text(run.root / RESOLVED, text)

@@ -18,6 +18,7 @@ from pydantic import Field, PrivateAttr, StrictStr, model_validator
 from awdcli.config.schemas.base import Model
 from awdcli.config.schemas.case import CaseConfig
 from awdcli.config.schemas.sample import SampleConfig
+from awdcli.config.schemas.tune import TuneConfig
 
 
 class RatingConfig(Model):
@@ -105,6 +106,7 @@ class StudyConfig(Model):
     output: OutputConfig = OutputConfig()
     sample: Optional[SampleConfig] = Field(
         None, description="sampled parameters: every matrix cell becomes a sample of cases (docs/uncertainty.md)")
+    tune: Optional[TuneConfig] = Field(None, description="optimisation of the study (awdcli tune); ignored by awdcli run")
 
     _base_raw: dict = PrivateAttr(default_factory=dict)
     _base_dir: Optional[Path] = PrivateAttr(default=None)

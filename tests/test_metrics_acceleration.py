@@ -116,15 +116,27 @@ def test_registry_notes_missing_channels():
     assert any("traction" in n and "missing" in n for n in notes)
 
 
-def test_hump_onset_from_mode_channel():
+def test_edge_contact_and_hump_onset_are_separate_events():
     from awdcli.visco.unit import MODE_HUMP, MODE_SHEAR
 
-    ch = pd.DataFrame({"time_s": [0.0, 0.5, 1.0, 1.5],
-                       "device_torque_centre_Nm": [1.0, 2.0, 50.0, 60.0],
-                       "device_mode_centre": [MODE_SHEAR, MODE_SHEAR, MODE_HUMP, MODE_HUMP]})
-    assert devices.device_metrics(ch, MetricContext())["hump_onset_time_centre_s"] == 1.0
-    ch["device_mode_centre"] = MODE_SHEAR
-    assert math.isnan(devices.device_metrics(ch, MetricContext())["hump_onset_time_centre_s"])
+    # contact at 1.0 s while air voids remain (edge contact); the voids fill at 2.0 s (hump)
+    ch = pd.DataFrame({"time_s": [0.0, 0.5, 1.0, 1.5, 2.0, 2.5],
+                       "device_torque_centre_Nm": [1.0, 2.0, 50.0, 60.0, 900.0, 5000.0],
+                       "device_mode_centre": [MODE_SHEAR, MODE_SHEAR, MODE_HUMP, MODE_HUMP, MODE_HUMP, MODE_HUMP],
+                       "device_free_void_fraction_centre": [0.14, 0.13, 0.1, 0.02, 0.0, -0.01]})
+    m = devices.device_metrics(ch, MetricContext())
+    assert m["edge_contact_time_centre_s"] == 1.0 and m["hump_onset_time_centre_s"] == 2.0
+    # voids filled without contact: no hump
+    ch2 = ch.assign(device_mode_centre=[MODE_SHEAR] * 6)
+    m = devices.device_metrics(ch2, MetricContext())
+    assert math.isnan(m["edge_contact_time_centre_s"]) and math.isnan(m["hump_onset_time_centre_s"])
+    # contact only after the voids filled: both events on the same sample
+    ch3 = ch.assign(device_mode_centre=[MODE_SHEAR] * 5 + [MODE_HUMP])
+    m = devices.device_metrics(ch3, MetricContext())
+    assert m["edge_contact_time_centre_s"] == m["hump_onset_time_centre_s"] == 2.5
+    # without the void channel the hump onset cannot be told from edge contact: none
+    m = devices.device_metrics(ch.drop(columns="device_free_void_fraction_centre"), MetricContext())
+    assert m["edge_contact_time_centre_s"] == 1.0 and math.isnan(m["hump_onset_time_centre_s"])
 
 
 def test_degenerate_history_gives_notes_not_errors():

@@ -45,6 +45,7 @@ def _devices() -> pd.DataFrame:
     return pd.DataFrame({"time_s": t, "device_torque_centre_Nm": 40 * t, "device_core_temp_centre_C": 25 + t,
                          "device_housing_temp_centre_C": 25 + 0.5 * t, "device_pressure_centre_Pa": 1e5 + 1e3 * t,
                          "device_mode_centre": np.where(t > 6, hump_mode_value(), 0.0),
+                         "device_free_void_fraction_centre": 0.14 - 0.02 * t,
                          "shaft_torque_front_prop_Nm": 100 * np.sin(t), "shaft_torque_rear_prop_Nm": -50 * np.ones_like(t)})
 
 

@@ -22,17 +22,19 @@ def test_default_run_writes_table_and_figure(tmp_path):
     tb = pd.read_csv(tmp_path / "rig.csv")
     assert list(tb.columns) == list(RIG_COLUMNS) == [
         "time_s", "speed_diff_rpm", "torque_Nm", "viscous_torque_Nm", "coulomb_torque_Nm", "core_temp_C",
-        "housing_temp_C", "pressure_Pa", "air_volume_fraction", "plate_position", "tab_twist_rad", "mode",
+        "housing_temp_C", "pressure_Pa", "air_volume_fraction", "free_void_fraction", "plate_position",
+        "tab_twist_rad", "mode",
     ]
     assert tb["core_temp_C"].iloc[0] == pytest.approx(26.0)  # default --temperature
     assert tb["time_s"].iloc[-1] == pytest.approx(45.0)
     assert tb["speed_diff_rpm"].max() == pytest.approx(100.0)
     assert tb["speed_diff_rpm"].iloc[-1] == pytest.approx(0.0, abs=1e-9)
     assert (tmp_path / "rig.png").stat().st_size > 10_000
-    assert "peak torque" in res.stdout and "hump from" in res.stdout  # eq. 5.58 alone: the plates reach the stop
+    # eq. 5.58 alone: the plates reach the stop (edge contact), but the voids do not fill (no hump)
+    assert "peak torque" in res.stdout and "edge contact from" in res.stdout and "no hump" in res.stdout
     res = runner.invoke(app, ["rig", "--centring-lift", "--no-figure", "--out", str(tmp_path / "lift")])
     assert res.exit_code == 0, res.output
-    assert "no hump" in res.stdout
+    assert "no edge contact" in res.stdout and "no hump" in res.stdout
 
 
 def test_json_compare_models_profile_and_temperature(tmp_path):

@@ -10,22 +10,25 @@ from awdcli.config import load_device, load_fluid
 from awdcli.manoeuvres.rig_profile import load_profile, parse_segments
 from awdcli.sim.rig import RIG_COLUMNS, run_rig
 from awdcli.visco.params import from_config
+from awdcli.visco.pressure import fill_temperature_K
 
 
 def _lsd2(model="full", **kw):
     return from_config(load_device("lsd2"), load_fluid("lsd2"), model=model, **kw)
 
 
-def test_lsd2_humps_in_the_ramp_under_eq_5_58_alone():
+def test_lsd2_edge_contact_in_the_ramp_under_eq_5_58_alone_but_no_hump():
     # without a restoring term the wedge force b (P1 + K_c P2) > 0 drives the plates to the
-    # stop within seconds, and the Coulomb torque adds to the viscous one: the thesis's "the
-    # coupling does not hump" (5.6.1) holds only with the centring lift
+    # stop within seconds, and the Coulomb torque adds to the viscous one; the voids do not
+    # fill (the core stays far below 220 C), so this is edge contact, not the thesis's hump
     t, w = load_profile(None)
     r = run_rig(_lsd2(), t, w, 26.0 + 273.15)
-    assert r.meta["hump_onset_s"] is not None and r.meta["hump_onset_s"] < 10.0
+    assert r.meta["edge_contact_s"] is not None and r.meta["edge_contact_s"] < 10.0
+    assert r.meta["hump_onset_s"] is None
     assert r.table["coulomb_torque_Nm"].max() > 0.0
+    assert (r.table["free_void_fraction"] > 0.0).all()
     with_lift = run_rig(_lsd2(centring_lift=True), t, w, 26.0 + 273.15)
-    assert with_lift.meta["hump_onset_s"] is None
+    assert with_lift.meta["edge_contact_s"] is None and with_lift.meta["hump_onset_s"] is None
 
 
 def test_lsd2_rises_fast_levels_off_and_does_not_hump_with_the_centring_lift():
@@ -44,6 +47,34 @@ def test_lsd2_rises_fast_levels_off_and_does_not_hump_with_the_centring_lift():
     assert tb["housing_temp_C"].loc[10.0] - 26.0 < 0.5 < tb["core_temp_C"].loc[10.0] - 26.0
 
 
+def test_adiabatic_core_matches_the_full_model_over_the_10_s_test():
+    # 5.3.3: over the 10 s ramp the heat "is absorbed by the core ... consisting of the inner
+    # and outer plates, spacers, and the fluid" (lines 5468-5471); the housing barely warms
+    # (lines 6561-6564): the core-to-housing time constant is 138.7 J/K / 3.46 W/K = 40 s
+    full = _lsd2()
+    assert full.core_heat_capacity_JpK / full.conductance_core_housing_WpK > 30.0
+    t, w = parse_segments("ramp:100:10")
+    # the full level keeps over 90 % of the work in the core (with or without edge contact)
+    for p in (full, _lsd2(centring_lift=True)):
+        r = run_rig(p, t, w, 26.0 + 273.15)
+        d_core = r.table["core_temp_C"].iloc[-1] - 26.0
+        assert p.core_heat_capacity_JpK * d_core > 0.9 * r.work_J
+
+    def at_10s(p):
+        return run_rig(p, t, w, 26.0 + 273.15).table.set_index("time_s").loc[10.0]
+
+    # like with like: the adiabatic level keeps the plates centred (no Coulomb torque), so
+    # compare with the full level whose plates are held off the stop
+    ref = at_10s(_lsd2(centring_lift=True))
+    rise_full = ref["core_temp_C"] - 26.0
+    assert ref["housing_temp_C"] - 26.0 < 0.02 * rise_full
+    rise_adi = at_10s(_lsd2("adiabatic"))["core_temp_C"] - 26.0
+    assert rise_adi == pytest.approx(rise_full, rel=0.1)
+    # the symbol list's reading (drum included, 1029.8 J/K) heats the core 7 times too slowly
+    rise_drum = at_10s(_lsd2("adiabatic", adiabatic_drum=True))["core_temp_C"] - 26.0
+    assert rise_drum < 0.25 * rise_full
+
+
 def test_higher_start_temperature_lowers_the_torque_capacity():
     t, w = parse_segments("ramp:100:10")
     # viscous capacity: plates held off the stop (centring lift), no Coulomb torque
@@ -55,16 +86,30 @@ def test_higher_start_temperature_lowers_the_torque_capacity():
     assert 0.1 < peaks[2] / peaks[0] < 0.4
 
 
-def test_vc_humps_before_the_voids_fill_under_eq_5_58_alone():
-    # the thesis's final phase needs the voids filled (5.6.2); with eq. 5.58 alone the plates
-    # reach the stop during the ramp, far below the fill temperature (205 C)
+def test_vc_edge_contact_in_the_ramp_and_hump_when_the_voids_fill():
+    # eq. 5.58 alone: the plates reach the stop during the ramp, far below the void-filling
+    # temperature (205.2 C), with a small Coulomb torque; the thesis's hump, the sudden torque
+    # rise when the expanded fluid fills the voids (lines 6616-6626), follows in the hold
     p = from_config(load_device("vc"), load_fluid("vc"))
-    t, w = parse_segments("ramp:100:10,hold:5")
+    t, w = parse_segments("ramp:100:10,hold:47")
     r = run_rig(p, t, w, 26.0 + 273.15)
-    onset = r.meta["hump_onset_s"]
-    assert onset is not None and onset < 15.0
     tb = r.table.set_index("time_s")
-    assert tb["core_temp_C"].loc[onset] < 100.0 and tb["air_volume_fraction"].loc[onset] > 0.05
+    edge, onset = r.meta["edge_contact_s"], r.meta["hump_onset_s"]
+    assert edge is not None and edge < 10.0
+    assert tb["core_temp_C"].loc[edge] < 100.0 and tb["air_volume_fraction"].loc[edge] > 0.05
+    assert onset is not None and 40.0 < onset < 57.0
+    t_fill = fill_temperature_K(p) - 273.15
+    assert 200.0 < t_fill < 210.0
+    before = tb.loc[:onset].iloc[-2]
+    assert before["core_temp_C"] < t_fill <= tb["core_temp_C"].loc[onset]
+    assert before["free_void_fraction"] > 0.0 >= tb["free_void_fraction"].loc[onset]
+    # the sudden rise: the torque more than doubles within a second of the onset, while at
+    # edge contact it changes by less than a fifth
+    def rise(t0):
+        return tb["torque_Nm"].loc[t0 + 1.0] / tb["torque_Nm"].loc[t0 - 1.0]
+
+    assert rise(onset) > 2.0 and abs(rise(edge) - 1.0) < 0.2
+    assert tb["torque_Nm"].loc[onset + 1.0] > 10.0 * tb["torque_Nm"].loc[edge + 1.0:onset - 5.0].min()
 
 
 @pytest.mark.slow

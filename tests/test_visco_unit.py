@@ -151,9 +151,12 @@ def test_lsd2_thermal_masses_and_conductances_hand_calculation(lsd2):
     assert lsd2.core_heat_capacity_JpK == pytest.approx(138.72, rel=1e-4)
     # housing = 434 x 2.0532 = 891.09 J/K
     assert lsd2.housing_heat_capacity_JpK == pytest.approx(891.09, rel=1e-4)
-    # adiabatic level (eq. 5.20, symbol list: "the steel core including the plates and the
-    # drum"): core and drum (housing) together, 138.72 + 891.09 = 1029.81 J/K
-    assert lsd2.adiabatic_heat_capacity_JpK == pytest.approx(1029.81, rel=1e-4)
+    # adiabatic level (eq. 5.20): the core of the prose (lines 5468-5471: plates, spacers,
+    # fluid), 138.72 J/K; the symbol list's reading (line 5478, "... and the drum") as the
+    # option: core and drum (housing) together, 138.72 + 891.09 = 1029.81 J/K
+    assert lsd2.adiabatic_heat_capacity_JpK == pytest.approx(138.72, rel=1e-4)
+    drum = from_config(load_device("lsd2"), load_fluid("lsd2"), adiabatic_drum=True)
+    assert drum.adiabatic_heat_capacity_JpK == pytest.approx(1029.81, rel=1e-4)
     # core -> housing: 400 W/(m^2 K) x (pi 0.0545 x 0.033 + 2 pi/4 (0.0545^2 - 0.0325^2)) = 3.4627 W/K
     assert lsd2.conductance_core_housing_WpK == pytest.approx(3.4627, rel=1e-4)
     # housing -> air: 10 W/(m^2 K) x (pi 0.10224 x 0.033 + 2 pi/4 0.10224^2) = 0.27019 W/K
@@ -178,7 +181,7 @@ def test_full_thermal_model_rates_eq_5_60_to_5_63(lsd2):
     # adiabatic level: all of it into the core, nothing leaves (eq. 5.18-5.20)
     adi = with_model(lsd2, "adiabatic")
     t = unit_rhs(4.0, x, adi, dx, ch)
-    assert dx[X_CORE_K] == pytest.approx(4.0 * t / 1029.81, rel=1e-4)
+    assert dx[X_CORE_K] == pytest.approx(4.0 * t / 138.72, rel=1e-4)
     assert dx[X_HOUSING_K] == 0.0 and dx[X_HEAT_OUT_J] == 0.0
     # isothermal levels: temperatures constant, the heat leaves at once
     iso = with_model(lsd2, "isothermal")

@@ -17,7 +17,11 @@ speed profile (default 0 -> 100 rpm in 10 s, hold 25 s, back to zero in 10 s).
 
 Writes OUT/rig.csv (time_s, speed_diff_rpm, torque_Nm, viscous_torque_Nm,
 coulomb_torque_Nm, core_temp_C, housing_temp_C, pressure_Pa, air_volume_fraction,
-plate_position, tab_twist_rad, mode) and OUT/rig.png (time histories like fig. 5.26/5.30).
+free_void_fraction, plate_position, tab_twist_rad, mode) and OUT/rig.png (time histories
+like fig. 5.26/5.30).
+The summary gives two events: edge contact (first time the plates touch, with Coulomb
+torque) and hump onset (first time in contact with the voids filled by the fluid's
+expansion: the thesis's sudden torque rise).
 When the core passes the fluid's maximum service temperature or the bulk pressure the
 housing's pressure rating, the run also writes OUT/events.csv (time_s, quantity, value,
 limit), lists the events in the summary (limits_exceeded: true) and warns on stderr;
@@ -50,7 +54,7 @@ class Format(str, Enum):
 
 
 def _unit(device: str, fluid: Optional[str], model: str, ambient_C: float, shift: bool = False,
-          centring: bool = False):
+          centring: bool = False, adiabatic_drum: bool = False):
     from awdcli.config import load_device, load_fluid
     from awdcli.visco.params import from_config
 
@@ -61,7 +65,7 @@ def _unit(device: str, fluid: Optional[str], model: str, ambient_C: float, shift
     flu = load_fluid(fluid_ref)
     try:
         unit = from_config(dev, flu, model=model, shift_critical_rate=shift, ambient_K=ambient_C + 273.15,
-                           centring_lift=centring)
+                           centring_lift=centring, adiabatic_drum=adiabatic_drum)
         return unit, dev.name, flu.name
     except ValueError as exc:
         field, _, problem = str(exc).partition(": ")
@@ -203,6 +207,10 @@ def register(app: typer.Typer) -> None:
             False, "--centring-lift",
             help="Add the centring lift of the plates' symmetric texture to the axial force (not in the thesis).",
         ),
+        adiabatic_drum: bool = typer.Option(
+            False, "--adiabatic-drum",
+            help="Adiabatic level: count the drum (housing) in the core's thermal mass (eq. 5.20's symbol list).",
+        ),
         stop_at_limit: bool = typer.Option(
             False, "--stop-at-limit",
             help="Stop when the core passes the fluid's maximum service temperature or the bulk pressure the housing's rating.",
@@ -231,7 +239,7 @@ def register(app: typer.Typer) -> None:
             raise InputError(f"must be in (0, 0.01] s, got {dt}", file="<command line>", field="dt")
         output_folder(out)
         t_prof, w_prof = load_profile(profile)
-        params, dev_name, flu_name = _unit(device, fluid, model.value, ambient, shift, centring)
+        params, dev_name, flu_name = _unit(device, fluid, model.value, ambient, shift, centring, adiabatic_drum)
         temp_K = temperature + 273.15
         out_dt = max(dt, 0.05 if t_prof[-1] <= 120.0 else 0.25)
         result = run_rig(params, t_prof, w_prof, temp_K, dt_s=dt, output_dt_s=out_dt, drive_torque_limit_Nm=drive_limit,
@@ -251,11 +259,13 @@ def register(app: typer.Typer) -> None:
             "initial_temp_C": temperature,
             "shift_critical_rate": shift,
             "centring_lift": centring,
+            "adiabatic_drum": adiabatic_drum,
             "duration_s": float(t_prof[-1]),
             "peak_torque_Nm": peak_reached(result.table["time_s"], result.table["torque_Nm"])[0],
             "peak_torque_time_s": peak_reached(result.table["time_s"], result.table["torque_Nm"])[1],
             "final_core_temp_C": float(result.table["core_temp_C"].iloc[-1]),
             "max_pressure_Pa": float(result.table["pressure_Pa"].max()),
+            "edge_contact_s": result.meta["edge_contact_s"],
             "hump_onset_s": result.meta["hump_onset_s"],
             "work_J": result.work_J,
             "energy_balance_error": (result.stored_J + result.heat_out_J - result.work_J) / max(abs(result.work_J), 1e-12),
@@ -280,7 +290,7 @@ def register(app: typer.Typer) -> None:
             for level in ModelLevel:
                 r = result if level is model else run_rig(
                     with_model(params, level.value), t_prof, w_prof, temp_K, dt_s=dt, output_dt_s=out_dt,
-                    drive_torque_limit_Nm=drive_limit,
+                    drive_torque_limit_Nm=drive_limit, stop_at_limit=stop_at_limit,
                 )
                 tables[level.value] = r.table
                 peaks[level.value] = float(r.table["torque_Nm"].iloc[int(r.table["torque_Nm"].abs().to_numpy().argmax())])
@@ -294,11 +304,13 @@ def register(app: typer.Typer) -> None:
         if fmt is Format.json:
             print_json(summary)
             return
-        hump = "no hump" if summary["hump_onset_s"] is None else f"hump from {summary['hump_onset_s']:.1f} s"
+        edge = ("no edge contact" if summary["edge_contact_s"] is None
+                else f"edge contact from {summary['edge_contact_s']:.2f} s")
+        hump = "no hump" if summary["hump_onset_s"] is None else f"hump from {summary['hump_onset_s']:.2f} s"
         typer.echo(
             f"{dev_name}/{flu_name} {model.value}: peak torque {summary['peak_torque_Nm']:.1f} N m, first "
             f"reached at {summary['peak_torque_time_s']:.1f} s, core {summary['final_core_temp_C']:.1f} C at the end, "
-            f"max pressure {summary['max_pressure_Pa'] / 1e5:.2f} bar, {hump}"
+            f"max pressure {summary['max_pressure_Pa'] / 1e5:.2f} bar, {edge}, {hump}"
             + (f", {len(events)} limit event(s)" if events else "")
         )
         for f in files:

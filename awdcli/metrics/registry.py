@@ -150,8 +150,11 @@ _DEVICES = (
        "highest housing temperature of the visco unit at pos"),
     _m("max_device_pressure_{pos}_Pa", rf"max_device_pressure_{_POS}_Pa", "Pa",
        "highest absolute bulk pressure in the visco unit at pos"),
+    _m("edge_contact_time_{pos}_s", rf"edge_contact_time_{_POS}_s", "s",
+       "first time the inner plates of the visco unit at pos touch the outer plates (Coulomb torque; empty if never)"),
     _m("hump_onset_time_{pos}_s", rf"hump_onset_time_{_POS}_s", "s",
-       "first time the visco unit at pos is in hump mode (empty if it never humps)"),
+       "first time the visco unit at pos is in contact with its voids filled by the fluid's expansion: "
+       "the sudden torque rise (empty if it never humps)"),
     _m("wind_up_torque_Nm", r"wind_up_torque_Nm", "N m",
        "largest torque circulating between the propeller shafts: min(|T_front|, |T_rear|) when their signs differ"),
 )

@@ -32,6 +32,7 @@ import pandas as pd
 from awdcli.config.units import RPM
 from awdcli.errors import SimulationError
 from awdcli.visco.hump import xi_stop
+from awdcli.visco.onset import edge_contact_index, hump_onset_index
 from awdcli.visco.params import MODEL_FULL, UnitParams
 from awdcli.visco.unit import (
     KELVIN,
@@ -42,6 +43,7 @@ from awdcli.visco.unit import (
     CH_AIR_FRACTION,
     CH_COULOMB,
     CH_CORE_C,
+    CH_FREE_VOID,
     CH_HOUSING_C,
     CH_MODE,
     CH_PLATE_POSITION,
@@ -68,6 +70,7 @@ _CH_ORDER = np.array(
         CH_HOUSING_C,
         CH_PRESSURE,
         CH_AIR_FRACTION,
+        CH_FREE_VOID,
         CH_PLATE_POSITION,
         CH_TAB_TWIST,
         CH_MODE,
@@ -96,8 +99,10 @@ class RigResult:
     heat_out_J : float
         Heat that left the unit [J].
     meta : dict
-        Model level, step, steps taken, wall time, hump onset time (or None), drive torque
-        limit, ``events`` (limits crossed), ``stopped_at_limit``, ``max_substeps`` and
+        Model level, step, steps taken, wall time, ``edge_contact_s`` (first time in contact,
+        the plates at the stop) and ``hump_onset_s`` (first time in contact with the voids
+        filled: the thesis's hump, :mod:`awdcli.visco.onset`), each None if it does not occur,
+        drive torque limit, ``events`` (limits crossed), ``stopped_at_limit``, ``max_substeps`` and
         ``converged`` (step control).
     """
 
@@ -424,7 +429,8 @@ def run_rig(
     table = pd.DataFrame(out, columns=["time_s", "speed_radps", *RIG_COLUMNS[2:]])
     table.insert(1, "speed_diff_rpm", table.pop("speed_radps") / RPM)
     table["mode"] = table["mode"].round().astype(int)
-    hump = table.loc[table["mode"] == 1, "time_s"]
+    i_edge = edge_contact_index(table["mode"])
+    i_hump = hump_onset_index(table["mode"], table["free_void_fraction"])
     events = []
     if lim[0, 0] >= 0.0:
         events.append({"time_s": float(lim[0, 0]), "quantity": "core_temp_C", "value": float(lim[0, 1] - KELVIN),
@@ -438,7 +444,8 @@ def run_rig(
         "dt_s": dt_s,
         "steps": int(step),
         "wall_time_s": wall,
-        "hump_onset_s": None if hump.empty else float(hump.iloc[0]),
+        "edge_contact_s": None if i_edge is None else float(table["time_s"].iloc[i_edge]),
+        "hump_onset_s": None if i_hump is None else float(table["time_s"].iloc[i_hump]),
         "drive_torque_limit_Nm": drive_torque_limit_Nm,
         "events": events,
         "stopped_at_limit": bool(stop_at_limit and events and step < n_steps),

@@ -17,8 +17,12 @@ configurations.  Derived quantities are computed once here:
   ``2 gamma`` (24 tabs x 15 deg = 360 deg), tab length (radial) ``r_out - r_slot``;
 * core heat capacity of the full level: all plates and spacers (steel) plus the fluid
   (eq. 5.59-5.63); housing heat capacity: housing and hub mass (steel); thermal mass of the
-  adiabatic level: core and housing together, eq. 5.20, whose symbol list (thesis line 5478)
-  reads "the steel core including the plates and the drum";
+  adiabatic level (eq. 5.20): the same core, "consisting of the inner and outer plates,
+  spacers, and the fluid trapped within the gap" (thesis lines 5468-5471), the heat that
+  reaches the housing in a 10 s test being negligible (lines 6561-6564; core-to-housing time
+  constant LSD II 138.7 J/K / 3.46 W/K = 40 s); the symbol list under eq. 5.20 (line 5478,
+  "the steel core including the plates and the drum") adds the drum, an option
+  (``adiabatic_drum``);
 * conductance core -> housing: conduction coefficient [W/(m^2 K)] times the housing's
   inner wetted area (inner cylinder and two end walls less the hub); housing -> air:
   convection coefficient times the outer surface (cylinder and two end discs)
@@ -126,8 +130,8 @@ class UnitParams(NamedTuple):
     coulomb_smoothing_radps : float
         Width of the tanh sign of the Coulomb torque about dw = 0 [rad/s].
     adiabatic_heat_capacity_JpK : float
-        Thermal mass of the adiabatic level, eq. 5.20 [J/K]: plates, spacers, drum
-        (housing) and fluid.
+        Thermal mass of the adiabatic level, eq. 5.20 [J/K]: plates, spacers and fluid (the
+        core of the full level), with ``adiabatic_drum`` also the drum (housing).
     linear_expansion : bool
         Free fluid volume ``V_f (1 + beta dT)`` as eq. 5.68/5.70 write it (True, default)
         or ``V_f exp(beta dT)`` (False).
@@ -242,7 +246,7 @@ def make_unit(
     max_temp_K: float = DEFAULT_MAX_TEMP_K,
     max_pressure_Pa: float = DEFAULT_MAX_PRESSURE_PA,
     centring_lift: bool = False,
-    adiabatic_drum: bool = True,
+    adiabatic_drum: bool = False,
     linear_expansion: bool = True,
     model: int | str = MODEL_FULL,
     shear_law: int = SHEAR_LAW_TUNG_LINDEN,
@@ -256,8 +260,9 @@ def make_unit(
     until the fluid "would flash into vapour" (section 5.4.1), and the vapour pressure of a
     silicone fluid is negligible; the filling pressure (air release at once from a fluid
     saturated with air) is the other reading, selectable here.  ``adiabatic_drum`` adds the
-    drum (housing) to the core's thermal mass of the adiabatic level (eq. 5.20's symbol
-    list); ``linear_expansion`` selects eq. 5.70's ``1 + beta dT`` (default) or
+    drum (housing) to the core's thermal mass of the adiabatic level (the reading of eq.
+    5.20's symbol list, line 5478; by default the core of the prose, lines 5468-5471:
+    plates, spacers and fluid, which the full level's 10 s result confirms); ``linear_expansion`` selects eq. 5.70's ``1 + beta dT`` (default) or
     ``exp(beta dT)``; ``centring_lift`` adds the centring force of
     :func:`awdcli.visco.hump.axial_force` (not in the thesis, off by default);
     ``max_temp_K`` and ``max_pressure_Pa`` are the guard-rail limits.

@@ -48,6 +48,21 @@ def free_volumes(temp_K, p: UnitParams):
 
 
 @numba.njit(cache=True)
+def free_void_fraction(temp_K, p: UnitParams):
+    """Housing void the uncompressed fluid leaves, over the housing void volume [-].
+
+    ``(V_h(T) - V_ff(T)) / V_h(T)`` with the volumes of :func:`free_volumes`: positive while
+    the expanded fluid leaves air voids (gas phase), zero at the void-filling temperature of
+    :func:`fill_temperature_K` and negative above it, where "the volume of silicone fluid has
+    expanded to fully fill the voids" and the bulk pressure follows the liquid law (thesis
+    lines 6619-6621, eq. 5.72).  Unlike the air volume fraction of :func:`bulk_state` (the
+    compressed air, which never reaches zero) it changes sign at the filling.
+    """
+    v_ff, v_h = free_volumes(temp_K, p)
+    return (v_h - v_ff) / v_h
+
+
+@numba.njit(cache=True)
 def bulk_state(temp_K, p: UnitParams):
     """Bulk pressure and air volume at a core temperature.
 
@@ -110,7 +125,8 @@ def liquid_pressure_rise(temp_K, p: UnitParams):
 
 
 def fill_temperature_K(p: UnitParams) -> float:
-    """Core temperature at which the free fluid just fills the housing void [K]."""
+    """Core temperature at which the free fluid just fills the housing void [K] (the zero of
+    :func:`free_void_fraction`; with eq. 5.70 ``T_f + (1 - C_f) / (C_f beta - beta_h)``)."""
     lo, hi = p.fill_temp_K, p.fill_temp_K + 2000.0
     for _ in range(200):
         mid = 0.5 * (lo + hi)

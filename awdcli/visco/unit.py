@@ -75,7 +75,7 @@ from awdcli.visco.params import (
     MODEL_FULL,
     UnitParams,
 )
-from awdcli.visco.pressure import bulk_state
+from awdcli.visco.pressure import bulk_state, free_void_fraction
 from awdcli.visco.shear import fluid_props, pack_torque_props, pack_torque_slope_props
 
 X_CORE_K = 0
@@ -98,7 +98,8 @@ CH_TAB_TWIST = 8
 CH_MODE = 9
 CH_AXIAL_FORCE = 10
 CH_HEAT_W = 11
-N_UNIT_CHANNELS = 12
+CH_FREE_VOID = 12
+N_UNIT_CHANNELS = 13
 
 CHANNEL_NAMES = (
     "torque_Nm",
@@ -113,6 +114,7 @@ CHANNEL_NAMES = (
     "mode",
     "axial_force_N",
     "heat_rate_W",
+    "free_void_fraction",
 )
 """Channel names, in ``CH_*`` order (units in the names; plate position is xi [-])."""
 
@@ -264,6 +266,7 @@ def unit_rhs_props(dw_radps, x_unit, params: UnitParams, rho, nu_T, gc, out_dx, 
     out_channels[CH_MODE] = mode
     out_channels[CH_AXIAL_FORCE] = force_plate
     out_channels[CH_HEAT_W] = heat
+    out_channels[CH_FREE_VOID] = free_void_fraction(tc, p)
     return torque
 
 
@@ -336,8 +339,8 @@ def initial_state(params: UnitParams, temp_K: float) -> np.ndarray:
 
 def stored_heat_J(x_unit: np.ndarray, x0_unit: np.ndarray, params: UnitParams) -> float:
     """Heat stored in the unit between the states ``x0_unit`` and ``x_unit`` [J]: the thermal
-    masses of its model level times the temperature changes (adiabatic: eq. 5.20's core with
-    the drum; full: core and housing, eq. 5.62, 5.63)."""
+    masses of its model level times the temperature changes (adiabatic: eq. 5.20's core,
+    with the drum if ``adiabatic_drum``; full: core and housing, eq. 5.62, 5.63)."""
     d_core = float(x_unit[X_CORE_K] - x0_unit[X_CORE_K])
     if params.model == MODEL_ADIABATIC:
         return params.adiabatic_heat_capacity_JpK * d_core

@@ -7,6 +7,7 @@ notes:
   - "filling ratio printed under [%] read as a fraction"
   - "housing.inner_diameter_m: A.2 prints 54.5 mm, below the inner plate diameter 79.6 mm (2 x 39.8 mm); kept as printed (it sets the core-to-housing conductance), the plate radii are confirmed by the fluid volume"
   - "housing.length_m: A.2 prints 33 mm with 11 mm end walls, 11 mm inside, below the plate stack 14.7 mm (14 x 0.4 mm + 13 x 0.7 mm); kept as printed"
+  - "spacer.count: A.2 prints 13 spacers for 13 inner plates, where the VC and LSD I have one fewer than inner plates; kept as printed (13 x 0.0005 kg, 2.8 J/K of the 138.7 J/K core)"
 device_type: lsd
 default_fluid: lsd2
 inner_plate:                     # part 1

@@ -20,11 +20,12 @@ def test_lsd2_is_inconsistent_in_a2_and_warns_naming_its_notes():
         warnings.simplefilter("always")
         dev = load_device("lsd2")
     fields = [f for f, _ in dev.geometry_problems()]
-    assert fields == ["housing.inner_diameter_m", "housing.length_m"]
+    assert fields == ["housing.inner_diameter_m", "housing.length_m", "spacer.count"]
     msgs = [str(w.message) for w in caught if issubclass(w.category, DataWarning)]
     assert len(set(msgs)) == 1 and all(f in msgs[0] for f in fields)  # one line naming both
     # 2 x 39.8 mm plates in a 54.5 mm bore; 14 x 0.4 + 13 x 0.7 = 14.7 mm in 33 - 2 x 11 = 11 mm
     assert "0.0796" in msgs[0] and "14.700 mm" in msgs[0] and "11.000 mm" in msgs[0]
+    assert "13 spacers for 13 inner plates" in msgs[0]
     assert all(any(f in note for note in dev.notes) for f in fields)
 
 
@@ -34,6 +35,8 @@ def test_lsd2_is_inconsistent_in_a2_and_warns_naming_its_notes():
         ({"housing": {"inner_diameter_m": 0.11}}, "housing.inner_diameter_m"),
         ({"housing": {"length_m": 0.06}}, "housing.length_m"),
         ({"outer_plate": {"count": 27}}, "outer_plate.count"),
+        ({"spacer": {"count": 27}}, "spacer.count"),
+        ({"spacer": {"count": 25}}, "spacer.count"),
     ],
 )
 def test_inconsistent_user_geometry_is_an_input_error(change, field):

@@ -133,3 +133,32 @@ def test_reverse_rotation_reports_the_signed_peak(tmp_path):
     tb = pd.read_csv(tmp_path / "rig.csv")
     assert data["peak_torque_Nm"] < 0.0
     assert data["peak_torque_Nm"] == pytest.approx(tb["torque_Nm"].min())
+
+
+def test_compare_models_honours_stop_at_limit(tmp_path):
+    fluid = tmp_path / "cool.yaml"
+    fluid.write_text("kind: fluid\nbase: vc\nname: cool\nmax_service_temp_C: 60.0\n")
+    res = runner.invoke(app, ["rig", "--device", "vc", "--fluid", str(fluid), "--profile", "ramp:100:10,hold:10",
+                              "--no-figure", "--format", "json", "--compare-models", "--stop-at-limit",
+                              "--out", str(tmp_path / "c")])
+    assert res.exit_code == 0, res.output
+    long = pd.read_csv(tmp_path / "c" / "rig_models.csv")
+    end = long.groupby("model")["time_s"].max()
+    hottest = long.groupby("model")["core_temp_C"].max()
+    # the heated levels stop where their core passes 60 C; the isothermal ones run to the end
+    for level in ("adiabatic", "full"):
+        assert end[level] < 20.0 and 60.0 < hottest[level] < 61.0
+    assert end["newtonian"] == end["isothermal"] == pytest.approx(20.0)
+
+
+def test_cli_adiabatic_drum_option(tmp_path):
+    args = ["rig", "--model", "adiabatic", "--profile", "ramp:100:10", "--no-figure", "--format", "json"]
+    core = {}
+    for flag in (False, True):
+        res = runner.invoke(app, [*args, *(["--adiabatic-drum"] if flag else []), "--out", str(tmp_path / str(flag))])
+        assert res.exit_code == 0, res.output
+        data = json.loads(res.stdout)
+        assert data["adiabatic_drum"] is flag and abs(data["energy_balance_error"]) < 1e-9
+        core[flag] = data["final_core_temp_C"] - 26.0
+    # 1029.8 against 138.7 J/K (LSD II): the drum slows the heating several times
+    assert 4.0 < core[False] / core[True] < 9.0

@@ -139,3 +139,25 @@ def test_kc_limits_side_2_suction_to_the_vapour_margin(vc):
     assert wedge0 == pytest.approx(b * p1, rel=1e-12)
     _, _, wedge_hi = axial_force(10.0, 0.0, 0.0, 400.0, 1e9, vc)
     assert wedge_hi == pytest.approx(2 * b * p1, rel=1e-9)  # full suction: K_c = 1
+
+
+@pytest.mark.parametrize("device", ["lsd2", "vc"])
+def test_plate_drift_at_the_centre_is_geometric_and_independent_of_viscosity(device):
+    # with eq. 5.58 alone the centred plates drift at omega r_out h_e / (2 l): the wedge load
+    # and the squeeze-film damping both scale with the film viscosity, so it cancels (LSD II
+    # 0.0988 mm/s per rad/s by hand, 0.0995 in the code; VC 0.0892 / 0.0896): the plates
+    # reach the stop after a given slip angle whatever the temperature (docs/visco.md)
+    import numpy as np
+
+    from awdcli.visco.unit import X_PLATE, evaluate, initial_state
+
+    p = from_config(load_device(device), load_fluid(device))
+    hand = p.r_out_m * p.edge_height_m / (2.0 * p.tab_width_m)  # [m/s per rad/s]
+    speeds = []
+    for temp_K in (300.0, 400.0, 450.0):
+        for dw in (0.5, 2.0, 5.0):
+            _, dx, _ = evaluate(dw, initial_state(p, temp_K), p)
+            speeds.append(dx[X_PLATE] * p.gap_m / dw)
+    speeds = np.asarray(speeds)
+    assert speeds == pytest.approx(speeds[0], rel=1e-6)
+    assert speeds[0] == pytest.approx(hand, rel=0.01)

@@ -8,8 +8,10 @@ The filling ratio is a fraction (printed under [%] as 0.86).
 Geometry checks (at load time): the inner plates must fit the housing (plate diameter
 ``2 r_out`` at most the housing inner diameter), the plate stack (outer plates and spacers,
 ``N_outer t_outer + N_spacer t_spacer``) must fit the housing's inner length (length less
-two end walls), and every inner plate runs between two outer plates
-(``N_outer = N_inner + 1``).  A failed check is an input error, unless the file's ``notes``
+two end walls), every inner plate runs between two outer plates
+(``N_outer = N_inner + 1``), and there is one spacer fewer than inner plates
+(``N_spacer = N_inner - 1``, as the VC and LSD I of A.2; LSD I's stack then fills its housing
+exactly).  A failed check is an input error, unless the file's ``notes``
 name the field (for example ``"housing.inner_diameter_m: ..."``): then it is a warning, for
 a library file whose source data are themselves inconsistent (LSD II in A.2).
 
@@ -149,6 +151,9 @@ class DeviceConfig(Model):
         if op.count != ip.count + 1:
             out.append(("outer_plate.count", f"{op.count} outer plates for {ip.count} inner plates "
                         "(each inner plate runs between two outer plates: expected inner count + 1)"))
+        if sp.count != ip.count - 1:
+            out.append(("spacer.count", f"{sp.count} spacers for {ip.count} inner plates (expected inner count - 1, "
+                        "as the VC and LSD I of A.2, whose stack then fills the housing exactly)"))
         return out
 
     @model_validator(mode="after")

@@ -63,6 +63,19 @@ def test_vehicle_run_records_limit_events_and_can_stop(tmp_path):
     assert ev[0]["value"] > 20.001 and ev[0]["limit"] == pytest.approx(20.001)
     first = r.channels.loc[r.channels["device_core_temp_centre_C"] > 20.001, "time_s"].iloc[0]
     assert ev[0]["time_s"] == first < 0.6
+    # the void channel that tells the hump onset from edge contact: the unit's free void at
+    # its core temperature (VC: 14 % of the housing at filling, positive until 205 C)
+    from awdcli.metrics import MetricContext
+    from awdcli.metrics.devices import device_metrics
+    from awdcli.visco.pressure import free_void_fraction
+
+    up = from_config(load_device("vc"), load_fluid("vc"))
+    ch = r.channels
+    core_K = ch["device_core_temp_centre_C"].to_numpy() + 273.15
+    expect = [free_void_fraction(float(t), up) for t in core_K]
+    assert ch["device_free_void_fraction_centre"].to_numpy() == pytest.approx(expect, rel=1e-9)
+    m = device_metrics(ch, MetricContext())
+    assert "edge_contact_time_centre_s" in m and m["hump_onset_time_centre_s"] != m["hump_onset_time_centre_s"]
     doc["solver"]["stop_at_limit"] = True
     s = run_case(load_case(doc))
     assert s.meta["terminated"] == "device limit reached"

@@ -134,6 +134,18 @@ def test_rig_figure_bulk_pressure_near_one_bar_linear_and_mode_on_its_own_axis()
     assert next(a for a in hump.axes if a.get_ylabel().startswith("bulk pressure")).get_yscale() == "log"
 
 
+def test_rig_figure_marks_edge_contact_and_hump_onset():
+    n = 91
+    table = _rig_table(np.linspace(1.02, 1.26, n), np.r_[np.zeros(20), np.ones(n - 20)])
+    fig = rig_figure(table, "rig", {"edge_contact_s": 9.0, "hump_onset_s": None})
+    torque_ax = next(a for a in fig.axes if a.get_ylabel() == "torque [N m]")
+    labels = [t.get_text() for t in torque_ax.get_legend().get_texts()]
+    assert "edge contact, 9.00 s" in labels and not any("hump onset" in lb for lb in labels)
+    fig = rig_figure(table, "rig", {"edge_contact_s": 9.0, "hump_onset_s": 30.5})
+    labels = [t.get_text() for t in next(a for a in fig.axes if a.get_ylabel() == "torque [N m]").get_legend().get_texts()]
+    assert "hump onset (voids filled), 30.50 s" in labels
+
+
 def test_pressure_axis_rule():
     assert not pressure_axis_is_log([1.0, 1.3, 2.0])
     assert pressure_axis_is_log([1.0, 5.0, 126.0])

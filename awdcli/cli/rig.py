@@ -105,8 +105,9 @@ def peak_reached(time_s, torque_Nm, rel_tol: float = 0.005) -> tuple[float, floa
     return peak, float(np.asarray(time_s, dtype=float)[first])
 
 
-def rig_figure(table, title: str):
-    """Time histories of one rig run (fig. 5.26 / 5.30 panels)."""
+def rig_figure(table, title: str, events: Optional[dict] = None):
+    """Time histories of one rig run (fig. 5.26 / 5.30 panels); ``events`` (``edge_contact_s``,
+    ``hump_onset_s`` [s] or None) are marked on the torque panel."""
     plt = _pyplot()
     t = table["time_s"]
     fig, axes = plt.subplots(3, 2, figsize=(11, 10), sharex=True)
@@ -118,6 +119,10 @@ def rig_figure(table, title: str):
     ax.plot(t, table["torque_Nm"], label="total")
     ax.plot(t, table["viscous_torque_Nm"], "--", label="viscous shear")
     ax.plot(t, table["coulomb_torque_Nm"], ":", label="Coulomb")
+    for key, label, style in (("edge_contact_s", "edge contact", "--"), ("hump_onset_s", "hump onset (voids filled)", "-.")):
+        when = (events or {}).get(key)
+        if when is not None:
+            ax.axvline(when, color="0.5", linestyle=style, linewidth=1.0, label=f"{label}, {when:.2f} s")
     ax.set_ylabel("torque [N m]")
     ax.set_title("(b) transmitted torque")
     ax = axes[1, 0]
@@ -251,7 +256,7 @@ def register(app: typer.Typer) -> None:
                                          out / "events.csv")))
         title = f"rig: {dev_name} with fluid {flu_name}, {model.value} model, start {temperature:g} C"
         if not no_figure:
-            files.append(str(save_figure(rig_figure(result.table, title), out / "rig.png")))
+            files.append(str(save_figure(rig_figure(result.table, title, result.meta), out / "rig.png")))
         summary = {
             "device": dev_name,
             "fluid": flu_name,

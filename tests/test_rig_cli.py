@@ -52,6 +52,9 @@ def test_json_compare_models_profile_and_temperature(tmp_path):
     tb = pd.read_csv(tmp_path / "rig.csv")
     assert tb["core_temp_C"].iloc[0] == pytest.approx(80.0) and tb["housing_temp_C"].iloc[0] == pytest.approx(80.0)
     assert data["peak_torque_Nm"] == pytest.approx(tb["torque_Nm"].max())
+    # eq. 5.58 alone: the plates touch within the ramp, the voids (220 C) do not fill
+    touching = tb.loc[tb["mode"] == 1, "time_s"]
+    assert data["edge_contact_s"] == pytest.approx(touching.iloc[0]) and data["hump_onset_s"] is None
     models = pd.read_csv(tmp_path / "rig_models.csv")
     assert sorted(models["model"].unique()) == ["adiabatic", "full", "isothermal", "newtonian"]
     assert not (tmp_path / "rig.png").exists()

@@ -67,7 +67,7 @@ def test_fit_rheology_without_out_writes_into_a_run_folder(tmp_path, monkeypatch
     src.write_text("shear_rate_1ps,viscosity_Pas,temperature_C\n"
                    + "".join(f"{g},{82.0 / (1 + g / 5.0) ** 0.3:.6g},25\n" for g in rates))
     monkeypatch.chdir(tmp_path)
-    res = CliRunner().invoke(app, ["fit-rheology", str(src), "--no-fit-temperature"])
+    res = CliRunner().invoke(app, ["fit-rheology", str(src), "--no-fit-temperature", "--base", "lsd2"])
     assert res.exit_code == 0, res.output
     assert not (tmp_path / "fluid.yaml").exists()
     out = Path("runs") / "fit-rheology" / "fluid.yaml"

@@ -98,8 +98,11 @@ def test_files_read_by_the_examples_exist(words):
         assert glob.glob(str(ROOT / pattern)), f"README example reads {pattern}, which does not exist"
 
 
-@pytest.mark.parametrize("words", [c for c in COMMANDS if c[0] in FAST],
-                         ids=[" ".join(c)[:60] for c in COMMANDS if c[0] in FAST])
+#: Fast commands that read no output of an earlier README command (runs/...).
+FAST_COMMANDS = [c for c in COMMANDS if c[0] in FAST and not any(w.startswith("runs/") for w in c)]
+
+
+@pytest.mark.parametrize("words", FAST_COMMANDS, ids=[" ".join(c)[:60] for c in FAST_COMMANDS])
 def test_fast_commands_run(words, monkeypatch):
     monkeypatch.chdir(ROOT)
     args = []

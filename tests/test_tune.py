@@ -113,7 +113,7 @@ def test_finds_the_known_optimum(tmp_path):
     assert (run / "summary.csv").is_file() and (run / "cases" / "clay" / "result.json").is_file()
     best_doc = json.loads((out / "best" / "best.json").read_text())
     assert best_doc["trial"] == best["trial"]
-    assert invoke("validate", out / "best" / "study.yaml").exit_code == 0
+    assert invoke("validate", out / "best" / "study.yaml", "--runner", RUNNER).exit_code == 0
 
 
 def test_constraint_excludes_the_unconstrained_optimum(tmp_path):
@@ -255,7 +255,7 @@ def test_tune_file_with_fluid_variable_and_references_writes_valid_best_files(tm
     trial_case = json.loads((out / trials.loc[0, "run_dir"] / "cases" / "clay" / "result.json").read_text())
     assert trial_case["hash"] == ref_case["hash"] and trial_case["wall_time_s"] == ref_case["wall_time_s"]
     best = out / "best"
-    r = invoke("validate", best / "fluid_centre.yaml", best / "study.yaml")
+    r = invoke("validate", best / "fluid_centre.yaml", best / "study.yaml", "--runner", RUNNER)
     assert r.exit_code == 0, r.stderr
     import yaml
 
@@ -403,12 +403,12 @@ def test_dask_executor_gives_the_local_search(tmp_path):
     pd.testing.assert_frame_equal(a, b)
 
 
-def test_categorical_fluid_file_and_integer_plate_count_give_fluid_and_device_files(tmp_path):
+def test_categorical_fluid_file_and_integer_tab_count_give_fluid_and_device_files(tmp_path):
     (tmp_path / "t.yaml").write_text(
         "kind: study\nname: vc-choice\nbase:\n  vehicle: defender110\n  soil: clay\n  layout: O-VC-O\n"
         "  manoeuvre: {type: drawbar_pull}\n"
         "tune:\n  variables:\n    - {path: fluid, choices: [D, A, C]}\n"
-        "    - {path: devices.centre.inner_plate.count, type: int, low: 20, high: 30}\n"
+        "    - {path: devices.centre.inner_plate.n_tabs, type: int, low: 18, high: 30}\n"
         "  objectives:\n    - {metric: max_drawbar_pull_N, goal: maximize}\n"
         "  sampler: {startup_trials: 3}\n  budget: {trials: 6, seed: 2}\n")
     out = tmp_path / "o"
@@ -423,8 +423,8 @@ def test_categorical_fluid_file_and_integer_plate_count_give_fluid_and_device_fi
     fluid = yaml.safe_load((out / "best" / "fluid_centre.yaml").read_text())
     device = yaml.safe_load((out / "best" / "device_centre.yaml").read_text())
     assert fluid["nominal_viscosity_m2_per_s"] == load_fluid(best["fluid"]).nominal_viscosity_m2_per_s
-    assert device["kind"] == "device" and device["inner_plate"]["count"] == best["devices.centre.inner_plate.count"]
-    assert isinstance(device["inner_plate"]["count"], int)
+    assert device["kind"] == "device" and device["inner_plate"]["n_tabs"] == best["devices.centre.inner_plate.n_tabs"]
+    assert isinstance(device["inner_plate"]["n_tabs"], int)
     trials = pd.read_csv(out / "trials.csv")
     # the runner rewards the stiffest fluid: the best trial has the best choice among those tried
     assert best["fluid"] == min(set(trials["fluid"]), key="ACD".index)

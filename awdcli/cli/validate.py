@@ -26,19 +26,24 @@ def register(app: typer.Typer) -> None:
     def validate_cmd(
         files: list[Path] = typer.Argument(..., help="Files to validate.", show_default=False),
         max_cases: int = typer.Option(MAX_CASES, "--max-cases", help="Largest study matrix accepted (cases before exclusions)."),
+        runner: str = typer.Option(
+            "awdcli.manoeuvres.simulate:run_case", "--runner",
+            help="Case runner whose pre-check the cases must pass, as for run (default: the simulator).",
+        ),
     ) -> None:
         from awdcli.config import load_any
         from awdcli.config.files import read_mapping
-        from awdcli.study.load import prepare_study_file
+        from awdcli.study.runner import load_runner
 
         check_max_cases(max_cases)
+        load_runner(runner)  # fail early on a bad --runner
         bad = 0
         for path in files:
             try:
                 if read_mapping(path).get("kind") in ("case", "study"):
                     from awdcli.sample.plan import prepare_file
 
-                    prepare_file(path, max_cases=max_cases)
+                    prepare_file(path, runner=runner, max_cases=max_cases)
                 model = load_any(path)
                 if getattr(model, "tune", None) is not None:
                     from awdcli.config.tuning import load_tune

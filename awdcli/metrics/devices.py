@@ -1,8 +1,13 @@
 """Device criteria: maximum device torque, temperatures and pressure, hump onset, wind-up.
 
 Device channels are named ``device_torque_{name}_Nm``, ``device_core_temp_{name}_C``,
-``device_housing_temp_{name}_C``, ``device_pressure_{name}_Pa`` and ``device_mode_{name}``;
-shaft torques ``shaft_torque_{name}_Nm`` (propeller shafts ``front_prop`` and ``rear_prop``).
+``device_housing_temp_{name}_C``, ``device_pressure_{name}_Pa``, ``device_mode_{name}`` and
+``device_free_void_fraction_{name}``; shaft torques ``shaft_torque_{name}_Nm`` (propeller
+shafts ``front_prop`` and ``rear_prop``).
+
+Edge contact and hump onset are the two events of :mod:`awdcli.visco.onset`: the first time
+the plates touch (hump mode), and the first time they are in contact with the voids filled by
+the fluid's expansion (the thesis's sudden torque rise, lines 6616-6626).
 
 Torque locked into the driveline (thesis 6.3.1, locked centre differential), from the two
 propeller shaft torques ``T_front`` and ``T_rear`` [N m] and the wheels' powers:
@@ -34,6 +39,7 @@ import pandas as pd
 
 from awdcli.metrics.context import MetricContext
 from awdcli.metrics.series import FRONT, REAR, col, has, time
+from awdcli.visco.onset import edge_contact_index, hump_onset_index
 
 #: Smallest mean steer angle of a turn for the torque reversal [deg].
 MIN_TURN_STEER_DEG = 0.5
@@ -97,8 +103,10 @@ def torque_reversal_steer(ch: pd.DataFrame) -> float:
 def device_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
     """Per device ``{name}``: ``max_device_torque_{name}_Nm`` (largest magnitude),
     ``max_device_core_temp_{name}_C``, ``max_device_housing_temp_{name}_C``,
-    ``max_device_pressure_{name}_Pa``, ``hump_onset_time_{name}_s`` (first time the mode
-    channel shows hump mode; NaN if it never humps); and, when the propeller shaft torques
+    ``max_device_pressure_{name}_Pa``, ``edge_contact_time_{name}_s`` (first time the mode
+    channel shows the plates in contact), ``hump_onset_time_{name}_s`` (first time in contact
+    with ``device_free_void_fraction_{name}`` <= 0, the voids filled) (NaN for an event that
+    does not occur); and, when the propeller shaft torques
     exist, ``bias_torque_Nm``, ``max_circulating_power_W`` (with the wheel channels),
     ``wind_up_torque_Nm`` and ``torque_reversal_steer_deg`` (module docstring).
     """
@@ -112,8 +120,12 @@ def device_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, float]:
                 out[f"max_device_{kind}_{name}_{unit}"] = float(np.max(col(ch, c)))
         mode_c = f"device_mode_{name}"
         if has(ch, mode_c):
-            humps = np.nonzero(np.isclose(col(ch, mode_c), hump_mode_value()))[0]
-            out[f"hump_onset_time_{name}_s"] = float(t[humps[0]]) if humps.size else float("nan")
+            mode = col(ch, mode_c)
+            i_edge = edge_contact_index(mode)
+            out[f"edge_contact_time_{name}_s"] = float("nan") if i_edge is None else float(t[i_edge])
+            void_c = f"device_free_void_fraction_{name}"
+            i_hump = hump_onset_index(mode, col(ch, void_c)) if has(ch, void_c) else None
+            out[f"hump_onset_time_{name}_s"] = float("nan") if i_hump is None else float(t[i_hump])
     if has(ch, "shaft_torque_front_prop_Nm", "shaft_torque_rear_prop_Nm"):
         bias = bias_torque(ch)
         out["bias_torque_Nm"] = float(bias[int(np.argmax(np.abs(bias)))]) if len(bias) else float("nan")

@@ -117,6 +117,7 @@ def run_study(
     force: bool = False,
     progress: bool = True,
     figures: bool = True,
+    wait_for_lock: bool = False,
 ) -> StudyRun:
     """Run every case of ``study`` not already in the cache of ``out`` and write all outputs.
 
@@ -134,9 +135,12 @@ def run_study(
         Show progress on stderr.
     figures : bool
         Render the figures.
+    wait_for_lock : bool
+        Wait for another process writing into ``out`` instead of refusing (identical tuning
+        trials of two workers share one run directory).
     """
     run = RunDir(out)
-    with run.lock():
+    with run.lock(wait=wait_for_lock):
         return _run_locked(study, run, executor, force, progress, figures)
 
 

@@ -127,13 +127,17 @@ class RunDir:
         return df if columns is None else df[[c for c in columns if c in df.columns]]
 
     @contextmanager
-    def lock(self) -> Iterator[None]:
+    def lock(self, wait: bool = False) -> Iterator[None]:
         """Hold the directory's write lock while the block runs.
+
+        With ``wait`` a lock held by another process is waited for (a tuning worker whose
+        trial another worker is computing then reuses its cached cases).
 
         Raises
         ------
         InputError
-            When another process holds it (naming its PID, host and start time).
+            When another process holds it (naming its PID, host and start time) and ``wait``
+            is not set.
         """
         import fcntl
 
@@ -147,7 +151,7 @@ class RunDir:
             raise InputError(f"cannot write the run directory: {exc.strerror}", file=self.root) from None
         try:
             try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                fcntl.flock(fd, fcntl.LOCK_EX if wait else fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError:
                 holder = os.read(fd, 512).decode("utf-8", "replace").split()
                 who = " ".join(holder) if holder else "another process"

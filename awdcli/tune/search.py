@@ -276,7 +276,7 @@ def evaluate_point(problem: TuneProblem, values: dict[str, Any], run_dir: Path, 
                         [UNKNOWN_VIOLATION] * len(problem.constraints), f"invalid case: {exc.one_line()}")
         return TrialRecord(None, values, ev, run_dir, [], time.perf_counter() - t0)
     share_cached_cases(prepared, run_dir, run_dir.parent.parent)
-    res = run_study(prepared, run_dir, executor, progress=False, figures=False)
+    res = run_study(prepared, run_dir, executor, progress=False, figures=False, wait_for_lock=True)
     ev = evaluate(problem, res.summary)
     first = prepared.cases[0].resolved
     at = {v.path: values.get(v.path, value_at(first, v.path)) for v in problem.variables}

@@ -43,7 +43,8 @@ def test_readme_case_example_is_shipped():
 
 
 def test_readme_validate_example_runs(monkeypatch):
-    (line,) = [ln for ln in README.splitlines() if ln.startswith("awdcli validate ")]
+    # the command reference's example (later ones read outputs of earlier commands)
+    line = [ln for ln in README.splitlines() if ln.startswith("awdcli validate ")][0]
     monkeypatch.chdir(ROOT)
     args = [a for arg in line.split()[2:] for a in (sorted(glob.glob(arg)) if "*" in arg else [arg])]
     res = CliRunner().invoke(app, ["validate", *args])

@@ -33,6 +33,10 @@ dimensions:                      # A.1.2, converted from mm
   overall_length_m: 4.599
   width_m: 1.790
   height_m: 1.993                # with 205 tyres
+  # Choice (6.2.1 "the drawbar hitch was set at a low level to minimise load transfer"; no
+  # height given): at the rear hub height, 0.9 m behind the rear axle.
+  hitch_height_m: 0.376
+  hitch_behind_rear_axle_m: 0.9
 
 mass:                            # A.1.3-A.1.5
   # Mass reading (choice): the listed sprung mass (2709.9 kg) plus the listed unsprung masses

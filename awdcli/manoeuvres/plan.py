@@ -26,6 +26,15 @@ Readings and defaults (the thesis gives the manoeuvres in prose, 4.4 and 6.2):
   free rolling to full slip; the test ends when the mean driven-wheel slip reaches
   ``stop_slip``, when the vehicle comes to a standstill (one axle at full slip while the
   other still rolls, as with a weak viscous coupling), or at ``duration_s``.  No braking by the controller.
+* ``gradeability``: one stage per grade (``grade_step_pct``, twice that, ... up to
+  ``max_grade_pct``), each started at the crawl speed on its grade (chassis at equilibrium,
+  the controller preset to the throttle that balances the grade resistance) in the lowest gear
+  of the transfer box's low range; the PID holds the driven wheels' circumferential speed as
+  in the drawbar-pull test.  A grade is not climbed when, after ``GRADE_SETTLE_S``, the mean
+  driven-wheel slip reaches ``stop_slip`` or the vehicle comes to a standstill; the run ends
+  there (the steeper grades are not tried).
+* every manoeuvre: the road grade and camber of ``road`` (eq. 4.53-4.54; the gradeability
+  test sets the grade of each stage itself).
 * ``step_steer`` (fig. 4.18): mean road-wheel angle ramped from 0 to ``steer_deg`` in
   ``ramp_time_s`` from ``start_time_s``, then held; PID on the vehicle speed.
 * ``lane_change`` (fig. 4.19): four triangles of ``triangle_time_s`` each from
@@ -73,6 +82,8 @@ BITE_RPM = 2000.0
 #: Transfer-box range of the drawbar-pull test ("the lowest gear", 6.2.1).
 DRAWBAR_RANGE = "low"
 DERIVATIVE_FILTER_S = 0.05
+#: Time on each grade of the gradeability test before its stop condition is armed [s].
+GRADE_SETTLE_S = 0.5
 @dataclass
 class VehicleFacts:
     """What the driver needs to know about the vehicle (SI)."""
@@ -225,8 +236,13 @@ def plan_manoeuvre(m, vehicle) -> list[Stage]:
     """Compile a manoeuvre configuration into simulation stages (see :func:`_plan`)."""
     facts = vehicle_facts(vehicle)
     stages = _plan(m, vehicle)
+    road = getattr(m, "road", None)
     for st in stages:
         st.driver = st.driver._replace(stall_speed_radps=facts.idle_speed_radps)
+        if road is not None:
+            if m.type != "gradeability":
+                st.grade_rad = float(road.grade_rad)
+            st.camber_rad = float(road.camber_rad)
     return stages
 
 
@@ -302,6 +318,21 @@ def _plan(m, vehicle) -> list[Stage]:
                    stop_after_s=t0, target_speed_mps=v, transfer_range=rng)
         st.breaks = _stage_breaks(p)
         return [st]
+    if kind == "gradeability":
+        v = float(m.speed_mps)
+        rng = str(m.transfer_range)
+        check_gear_speed(v, int(m.gear), facts, "manoeuvre.speed_kmh", low_range=rng == "low")
+        stages = []
+        for g_pct in m.grades_pct():
+            p = _driver(speed=_const(v), speed_mode=SPEED_WHEEL, pid=m.speed_control,
+                        shift_time_s=facts.shift_time_s)
+            st = Stage(p, float(m.duration_s), v, int(m.gear), launch=False, stop_mode=STOP_SLIP,
+                       stop_slip=float(m.stop_slip), stop_after_s=GRADE_SETTLE_S, target_speed_mps=v,
+                       label=f"{g_pct:g} %", transfer_range=rng, grade_rad=math.atan(g_pct / 100.0),
+                       last_if_stopped=True)
+            st.breaks = _stage_breaks(p)
+            stages.append(st)
+        return stages
     if kind in ("step_steer", "lane_change", "ramp_steer"):
         v = float(m.speed_mps)
         check_gear_speed(v, int(m.gear), facts, "manoeuvre.speed_kmh")

@@ -16,7 +16,7 @@ from typing import Callable, Iterable
 import numpy as np
 import pandas as pd
 
-from awdcli.metrics import acceleration, devices, handling, traction
+from awdcli.metrics import acceleration, devices, gradeability, handling, traction
 from awdcli.metrics.context import MetricContext
 from awdcli.metrics.series import MissingChannel
 
@@ -51,6 +51,11 @@ GROUPS: dict[str, MetricGroup] = {
             (r"max_tractive_efficiency", r"transmission_efficiency", r"slip_efficiency",
              r"motion_efficiency", r"drawbar_pull_at_max_tractive_efficiency_N"),
             "tractive efficiency and its factors (eq. 6.29-6.32)",
+        ),
+        MetricGroup(
+            "gradeability", gradeability.gradeability_metrics,
+            (r"max_grade_pct", r"limit_grade_pct", r"limit_slip_(front|rear)", r"limit_throttle"),
+            "steepest grade climbed at a crawl, and the axle slips and throttle on the first grade not climbed",
         ),
         MetricGroup(
             "acceleration", acceleration.acceleration_metrics,
@@ -93,6 +98,7 @@ GROUPS: dict[str, MetricGroup] = {
 DEFAULT_GROUPS: dict[str, tuple[str, ...]] = {
     "acceleration": ("acceleration", "devices"),
     "drawbar_pull": ("traction", "efficiency", "devices"),
+    "gradeability": ("gradeability", "devices"),
     "ramp_steer": ("handling", "devices"),
     "steady_state": ("steady_state", "devices"),
     "step_steer": ("step_steer", "devices"),

@@ -9,8 +9,8 @@ in its design state; :func:`awdcli.sim.run.prepare` then applies the static equi
 Choices documented here:
 
 * hitch point (drawbar pull, 6.2.1: "the drawbar hitch was set at a low level to minimise
-  load transfer"): on the vehicle centre line, ``HITCH_BEHIND_REAR_AXLE_M`` behind the rear
-  axle, at the rear hub height;
+  load transfer"): on the vehicle centre line, ``dimensions.hitch_behind_rear_axle_m`` behind
+  the rear axle and ``dimensions.hitch_height_m`` above the ground (design position);
 * brakes: the brake command times the axle's maximum brake torque, shared equally by the
   axle's two wheels;
 * inflation pressures per axle from the vehicle file (front and rear tyres are two
@@ -49,7 +49,6 @@ from awdcli.terra.params import options_from_config, soil_from_config, tyre_from
 from awdcli.vehicle.chassis import N_CHASSIS_STATE, design_state
 from awdcli.vehicle.params import from_config as vehicle_from_config
 
-HITCH_BEHIND_REAR_AXLE_M = 0.9
 
 _CHASSIS_NAMES = [
     "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad", "u_mps", "v_mps", "w_mps",
@@ -91,8 +90,12 @@ def channel_layout(dt) -> tuple[C.ChannelSpec, list[int]]:
     vehicle = C.vehicle_channel_names()
     taken = {n for n, _ in vehicle}
     extra = []
+    renamed = set()
     for n in dt.channel_names:
-        name = n if n not in taken else f"driveline_{n}"
+        name = n
+        if n in taken:
+            name = f"driveline_{n}"
+            renamed.add(name)
         extra.append((name, 1.0))
     spec = C.channel_spec(extra)
     keep = list(range(len(spec.names)))
@@ -106,7 +109,7 @@ def channel_layout(dt) -> tuple[C.ChannelSpec, list[int]]:
                     pos = p
             if pos is not None and pos not in present:
                 drop.add(j)
-        if name.startswith("driveline_"):
+        if name in renamed:
             drop.add(j)
     keep = [j for j in keep if j not in drop]
     return spec, keep
@@ -159,8 +162,10 @@ def build_model(case, stage: Stage, *, contact: int = CONTACT_TERRA, contact_k_N
     brake = np.array(
         [b.max_torque_front_axle_Nm / 2] * 2 + [b.max_torque_rear_axle_Nm / 2] * 2, dtype=np.float64
     )
+    dims = v.dimensions
     hitch = np.array(
-        [-(veh.b_m + HITCH_BEHIND_REAR_AXLE_M), 0.0, float(veh.hub_height_m[2] - veh.cg_height_m)], dtype=np.float64
+        [-(veh.b_m + float(dims.hitch_behind_rear_axle_m)), 0.0, float(dims.hitch_height_m - veh.cg_height_m)],
+        dtype=np.float64,
     )
     if contact_k_Npm is None:
         contact_k_Npm = [v.tyre.radial_stiffness_front_N_per_m] * 2 + [v.tyre.radial_stiffness_rear_N_per_m] * 2
@@ -184,9 +189,10 @@ def build_model(case, stage: Stage, *, contact: int = CONTACT_TERRA, contact_k_N
         n_massive=int(dt.n_massive),
         brake_max_Nm=brake,
         driven=driven,
-        grade=0.0,
-        camber=0.0,
+        grade=float(stage.grade_rad),
+        camber=float(stage.camber_rad),
         hitch=hitch,
+        axle_reaction=bool(v.suspension.axle_torque_reaction),
         contact=int(contact),
         contact_k=np.asarray(contact_k_Npm, dtype=np.float64),
         multipass_on=bool(topt.multipass) and contact == CONTACT_TERRA,

@@ -66,7 +66,22 @@ CH_W_CONTACT_LENGTH = 11
 CH_W_RUT_DEPTH = 12
 N_W = 13
 CH_WHEEL0 = N_BODY_CH
-N_VEHICLE_CH = N_BODY_CH + 4 * N_W
+# axle torque reactions and hub heights, four values each (FL, FR, RL, RR)
+CH_AXLE_TORQUE0 = CH_WHEEL0 + 4 * N_W
+CH_HUB_HEIGHT0 = CH_AXLE_TORQUE0 + 4
+# energy audit (awdcli.sim.energy): powers [W] and stored energy [J]
+CH_P_CONTACT = CH_HUB_HEIGHT0 + 4  # power of the tyre-soil forces on the chassis
+CH_P_SOIL = CH_P_CONTACT + 1       # power the wheels' spin delivers to the soil, -sum T_soil w
+CH_P_RR = CH_P_SOIL + 1            # rolling resistance power, sum R_i |v_x,i|
+CH_P_AERO = CH_P_RR + 1            # power absorbed by the aerodynamic drag
+CH_P_TOW = CH_P_AERO + 1           # power absorbed by the towing force
+CH_P_DAMPER = CH_P_TOW + 1         # power dissipated by the suspension dampers
+CH_P_REACTION = CH_P_DAMPER + 1    # power of the axle torque reactions on the body
+CH_P_CLUTCH = CH_P_REACTION + 1    # clutch slip heat
+CH_E_CHASSIS = CH_P_CLUTCH + 1     # kinetic + potential + spring energy of the chassis
+CH_GRADE = CH_E_CHASSIS + 1        # road grade, 100 tan(inclination) [%]
+N_EXTRA_CH = CH_GRADE + 1 - CH_AXLE_TORQUE0
+N_VEHICLE_CH = N_BODY_CH + 4 * N_W + N_EXTRA_CH
 
 RAD2DEG = 180.0 / math.pi
 MPS2KMH = 3.6
@@ -122,6 +137,24 @@ _WHEEL = [
 ]
 assert len(_WHEEL) == N_W
 
+_EXTRA = (
+    [(f"axle_torque_{w}_Nm", 1.0) for w in WHEELS]
+    + [(f"hub_height_{w}_m", 1.0) for w in WHEELS]
+    + [
+        ("contact_power_W", 1.0),
+        ("soil_power_W", 1.0),
+        ("rolling_resistance_power_W", 1.0),
+        ("aero_power_W", 1.0),
+        ("towing_power_W", 1.0),
+        ("damper_power_W", 1.0),
+        ("axle_reaction_power_W", 1.0),
+        ("clutch_slip_power_W", 1.0),
+        ("chassis_energy_J", 1.0),
+        ("road_grade_pct", 1.0),
+    ]
+)
+assert len(_EXTRA) == N_EXTRA_CH
+
 #: Channels written as integers in the table (discrete values).
 INTEGER_CHANNELS = {"gear", "clutch_locked"}
 
@@ -138,6 +171,7 @@ def vehicle_channel_names() -> list[tuple[str, float]]:
     out = list(_BODY)
     for w in WHEELS:
         out.extend((n.format(w=w), f) for n, f in _WHEEL)
+    out.extend(_EXTRA)
     return out
 
 

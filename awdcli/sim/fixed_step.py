@@ -8,6 +8,18 @@ the first stage of the step; it is the evaluation the mode update makes at the n
 (:func:`awdcli.sim.modes.update_modes_into`), evaluated again only when a transition changed
 the state after it (clutch lock, visco-lock unit mode switch, stop).
 
+Clutch stick-slip: a slipping clutch's torque is the kinetic capacity with the sign of the
+slip (eq. 4.81), so it reverses where the slip crosses zero; a step across that crossing
+would integrate a torque that changes sign inside the step, and the slip would saw-tooth
+around zero without ever being seen to cross it at a step boundary.  Each (sub-)step whose
+linear prediction from its first stage, ``s + h ds/dt``, changes the slip's sign is
+therefore split at the predicted crossing (:func:`awdcli.sim.modes.clutch_crossing`): an
+RK4 step to the crossing, the stick test of eq. 4.82-4.83 there
+(:func:`awdcli.sim.modes.try_stick`: the clutch sticks if the torque the stuck constraint
+needs stays within the static capacity, and the speeds are projected onto it), then the rest
+of the step in the mode that holds.  The variable-step integrator locates the same crossing
+as an event.
+
 Low-speed sub-steps: the wheel-spin equations are stiff when a wheel turns slowly, because
 the tyre's slip (eq. 3.37) is normalised by the wheel's own speed: the eigenvalue of a wheel
 is about ``lambda = (dF_x/di) r^2 / (J v)`` (``i`` the slip, ``r`` the rolling radius, ``J``
@@ -35,8 +47,9 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from awdcli.sim.channels import CH_CLUTCH_CMD
 from awdcli.sim.model import DD_CLUTCH_LOCKED, DD_DT_GEAR, DD_STOPPED, IX_DT, N_EV, rhs
-from awdcli.sim.modes import update_modes_into
+from awdcli.sim.modes import FLAG_CLUTCH_LOCK, clutch_crossing, try_stick, update_modes_into
 from awdcli.terra.contact import warm_start
 
 STATUS_OK = 0
@@ -165,8 +178,30 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
             ts = t + sub * h
             if sub > 0:
                 rhs(ts, x, dd, P, k1, chw, evw)
-            _rk4_step(ts, h, x, dd, P, k1, k2, k3, k4, xt, chw, evw)
-        n_rhs += 4 * n_sub
+            cmd_clutch = ch[CH_CLUTCH_CMD] if sub == 0 else chw[CH_CLUTCH_CMD]
+            tau = clutch_crossing(x, dd, P, k1, h, cmd_clutch)
+            if tau >= 0.0:
+                # localised zero crossing of the clutch slip: step to it, try to stick there,
+                # then finish the step in the mode that holds
+                if tau > 0.0:
+                    _rk4_step(ts, tau, x, dd, P, k1, k2, k3, k4, xt, chw, evw)
+                    n_rhs += 3
+                if try_stick(ts + tau, x, dd, P, chw.shape[0]):
+                    if n_log < log.shape[0]:
+                        log[n_log, 0] = ts + tau
+                        log[n_log, 1] = FLAG_CLUTCH_LOCK
+                        log[n_log, 2] = dd[DD_DT_GEAR]
+                        log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
+                        n_log += 1
+                rhs(ts + tau, x, dd, P, k1, chw, evw)
+                n_rhs += 1
+                if h - tau > 0.0:
+                    _rk4_step(ts + tau, h - tau, x, dd, P, k1, k2, k3, k4, xt, chw, evw)
+                    n_rhs += 3
+            else:
+                _rk4_step(ts, h, x, dd, P, k1, k2, k3, k4, xt, chw, evw)
+                n_rhs += 3
+        n_rhs += n_sub
         for k in range(n):
             if not np.isfinite(x[k]):
                 return STATUS_NONFINITE, j + 1, n_rec, n_log, k, n_rhs

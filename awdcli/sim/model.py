@@ -35,7 +35,16 @@ Couplings assembled here (the physics stays in its packages):
 * towing force at the hitch: horizontal in the road plane, pulling backwards along the
   vehicle's heading, applied at the hitch point: a force and its moment about the CG passed
   to :func:`awdcli.vehicle.chassis.chassis_derivatives_loaded` as external loads on the body;
-* brakes: the brake command times the axle's maximum brake torque, half per wheel.
+* brakes: the brake command times the axle's maximum brake torque, half per wheel;
+* axle torque reactions (``axle_reaction``, vehicle field
+  ``suspension.axle_torque_reaction``, on by default): the tyre force acts at the hub
+  (eq. 4.42-4.45) and the torque ``T_i`` that the axle exerts on wheel ``i`` (drive shaft,
+  brake, a unit at the wheel) is reacted on the body through the live axle's housing,
+  ``-T_i`` about the wheel's spin axis.  ``T_i = J_i dw_i/dt - T_soil,i`` from the wheel's
+  spin balance, so driven, braked and free wheels are treated alike; for a wheel at steady
+  spin the couple is ``F_x r``, which moves the tyre force's pitch moment from the hub to the
+  ground and gives the longitudinal load transfer ``(m a h + F_tow h_hitch) / L``.  Off, the
+  thesis's loads (no couple) remain.
 
 Low-speed slip: the tyre model's slip (eq. 3.37) has a floor ``v_eps`` on its denominators
 and fades the horizontal forces by ``v^2 / (v^2 + v_eps^2)``
@@ -56,6 +65,7 @@ import numba
 import numpy as np
 
 from awdcli.drivetrain import kernel as dtk
+from awdcli.drivetrain.topology import N_WHEEL
 from awdcli.sim.driver import (
     CMD_BRAKE,
     CMD_CLUTCH,
@@ -72,7 +82,7 @@ from awdcli.sim.driver import (
 from awdcli.sim import channels as C
 from awdcli.terra import columns as T
 from awdcli.terra.contact import wheel_position, wheel_position_warm
-from awdcli.vehicle.body import rotation_matrix
+from awdcli.vehicle.body import aero_drag, rotation_matrix
 from awdcli.vehicle.chassis import (
     IX_DZW,
     IX_VEL,
@@ -80,8 +90,10 @@ from awdcli.vehicle.chassis import (
     N_CHASSIS_AUX,
     N_CHASSIS_STATE,
     chassis_derivatives_loaded,
+    chassis_energy,
     chassis_hub_kinematics,
 )
+from awdcli.vehicle.suspension import corner_points, table_lookup
 from awdcli.vehicle.steering import road_wheel_angles
 
 IX_TRAVEL = N_CHASSIS_STATE
@@ -132,6 +144,7 @@ class SimParams(NamedTuple):
     driven : (4,) 1.0 for driven wheels (speed measurement and stop condition)
     grade, camber : road angles [rad]
     hitch : (3,) hitch point relative to the sprung CG, body axes [m]
+    axle_reaction : bool, the axle torques on the wheels are reacted on the body (module doc)
     contact : CONTACT_TERRA or CONTACT_FRICTIONLESS
     contact_k : (4,) spring rate of the frictionless test contact [N/m]
     multipass_on : bool, rear wheels run in the front wheels' ruts
@@ -160,6 +173,7 @@ class SimParams(NamedTuple):
     grade: float
     camber: float
     hitch: np.ndarray
+    axle_reaction: bool
     contact: int
     contact_k: np.ndarray
     multipass_on: bool
@@ -172,6 +186,64 @@ class SimParams(NamedTuple):
 def _zero_row(out):
     for k in range(T.N_OUT):
         out[k] = 0.0
+
+
+@numba.njit(cache=True)
+def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, axle_Nm, reaction_Nm,
+                    tyre_out, fb, P, locked, chdt, ch):
+    """Fill the axle-torque, hub-height and energy-audit channels (:mod:`awdcli.sim.channels`).
+
+    Powers [W]: of the tyre forces on the chassis (hub velocities in wheel axes, the vertical
+    force on the unsprung mass, the aligning moment about the road normal), delivered by the
+    wheels' spin to the soil ``-sum T_soil w``, of the rolling resistance ``sum R |v_x|``,
+    absorbed by drag and towing force, dissipated by the dampers, of the axle torque
+    reactions on the body, the clutch slip heat; the chassis energy [J]
+    (:func:`awdcli.vehicle.chassis.chassis_energy`).
+    """
+    veh = P.veh
+    p, q, r = xc[9], xc[10], xc[11]
+    R = np.empty((3, 3))
+    rotation_matrix(xc[3], xc[4], xc[5], R)
+    wn = R[2, 0] * p + R[2, 1] * q + R[2, 2] * r
+    pc = 0.0
+    ps = 0.0
+    prr = 0.0
+    prc = 0.0
+    for i in range(4):
+        ch[C.CH_AXLE_TORQUE0 + i] = axle_Nm[i]
+        ch[C.CH_HUB_HEIGHT0 + i] = xc[IX_ZW + i]
+        pc += Fx[i] * vx[i] + Fy[i] * vy[i] + Fz[i] * xc[IX_DZW + i] + Mz[i] * wn
+        ps -= tyre_Nm[i] * omega[i]
+        prr += tyre_out[i, T.RR_TOTAL] * abs(vx[i])
+        prc += reaction_Nm[i] * (np.sin(steer[i]) * p - np.cos(steer[i]) * q)
+    # dampers: the suspension force less its spring part, times the compression rate
+    Z = np.empty(4)
+    dZ = np.empty(4)
+    corner_points(xc[2], R, xc[6:12], veh, Z, dZ)
+    pd = 0.0
+    for i in range(4):
+        s = xc[IX_ZW + i] - Z[i]
+        ds = xc[IX_DZW + i] - dZ[i]
+        if i < 2:
+            fd = table_lookup(ds, veh.damper_front_v_mps, veh.damper_front_F_N)
+        else:
+            fd = table_lookup(ds, veh.damper_rear_v_mps, veh.damper_rear_F_N)
+        pd += fd * ds
+    u = xc[IX_VEL]
+    h = P.hitch
+    vhx = xc[6] + q * h[2] - r * h[1]
+    vhy = xc[7] + r * h[0] - p * h[2]
+    vhz = xc[8] + p * h[1] - q * h[0]
+    ch[C.CH_P_CONTACT] = pc
+    ch[C.CH_P_SOIL] = ps
+    ch[C.CH_P_RR] = prr
+    ch[C.CH_P_AERO] = -aero_drag(u, veh.air_density_kgpm3, veh.drag_coefficient, veh.frontal_area_m2) * u
+    ch[C.CH_P_TOW] = -(fb[0] * vhx + fb[1] * vhy + fb[2] * vhz)
+    ch[C.CH_P_DAMPER] = pd
+    ch[C.CH_P_REACTION] = prc
+    ch[C.CH_P_CLUTCH] = 0.0 if locked else chdt[dtk.CH_CLUTCH_TORQUE] * chdt[dtk.CH_CLUTCH_SLIP]
+    ch[C.CH_E_CHASSIS] = chassis_energy(xc, veh, P.grade, P.camber)
+    ch[C.CH_GRADE] = 100.0 * np.tan(P.grade)
 
 
 @numba.njit(cache=True)
@@ -269,6 +341,19 @@ def rhs(t, x, dd, P, dx, ch, ev):
         Fz[i] = tyre_out[i, T.FZ]
         tyre_Nm[i] = -tyre_out[i, T.DRIVE_TORQUE]
         brake_Nm[i] = cmd[CMD_BRAKE] * P.brake_max_Nm[i]
+    # ---- drivetrain (eq. 4.28, 4.78-4.92)
+    gear = int(dd[DD_DT_GEAR])
+    locked = dd[DD_CLUTCH_LOCKED] > 0.5
+    dxdt = np.empty(P.n_dt)
+    chdt = ch[C.N_VEHICLE_CH:]
+    dtk.derivs(xdt, cmd[CMD_THROTTLE], cmd[CMD_CLUTCH], gear, locked, brake_Nm, tyre_Nm,
+               P.eng, P.clu, P.net, P.dtp, P.units, P.visco, dxdt, chdt)
+    # ---- axle torque reactions: the torque of the axle on wheel i (drive shaft, brake and any
+    # unit on the wheel) from the wheel's spin balance J dw/dt = T_axle + T_soil (eq. 4.28)
+    axle_Nm = np.empty(4)
+    for i in range(4):
+        axle_Nm[i] = P.net.inertia[N_WHEEL[i]] * dxdt[P.wheel_state[i]] - tyre_Nm[i]
+    reaction_Nm = axle_Nm if P.axle_reaction else np.zeros(4)
     # ---- chassis (eq. 4.1-4.27, 4.29-4.55, 4.60-4.65)
     dxc = np.empty(N_CHASSIS_STATE)
     aux = np.empty(N_CHASSIS_AUX)
@@ -290,15 +375,8 @@ def rhs(t, x, dd, P, dx, ch, ev):
         mb[0] = h[1] * fb[2] - h[2] * fb[1]
         mb[1] = h[2] * fb[0] - h[0] * fb[2]
         mb[2] = h[0] * fb[1] - h[1] * fb[0]
-    chassis_derivatives_loaded(xc, steer, Fx, Fy, Mz, Fz, Fsoil, np.zeros(4), fb, mb,
+    chassis_derivatives_loaded(xc, steer, Fx, Fy, Mz, Fz, Fsoil, reaction_Nm, fb, mb,
                                P.grade, P.camber, veh, dxc, aux)
-    # ---- drivetrain (eq. 4.28, 4.78-4.92)
-    gear = int(dd[DD_DT_GEAR])
-    locked = dd[DD_CLUTCH_LOCKED] > 0.5
-    dxdt = np.empty(P.n_dt)
-    chdt = ch[C.N_VEHICLE_CH:]
-    dtk.derivs(xdt, cmd[CMD_THROTTLE], cmd[CMD_CLUTCH], gear, locked, brake_Nm, tyre_Nm,
-               P.eng, P.clu, P.net, P.dtp, P.units, P.visco, dxdt, chdt)
     # ---- assemble the derivative
     for k in range(N_CHASSIS_STATE):
         dx[k] = dxc[k]
@@ -356,6 +434,9 @@ def rhs(t, x, dd, P, dx, ch, ev):
         ch[b + C.CH_W_RR] = row[T.RR_TOTAL]
         ch[b + C.CH_W_CONTACT_LENGTH] = row[T.CONTACT_LENGTH]
         ch[b + C.CH_W_RUT_DEPTH] = row[T.RUT_DEPTH_OUT]
+    # ---- energy audit channels (awdcli.sim.energy)
+    _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, axle_Nm, reaction_Nm,
+                    tyre_out, fb, P, locked, chdt, ch)
     # ---- event values
     we = xdt[P.engine_state]
     ev[EV_UPSHIFT] = driver_event(t, dd, we, P.drv)

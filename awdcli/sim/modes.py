@@ -16,8 +16,9 @@ solve_ivp segment (events and time break points).  It applies, in order:
    applied after an accepted step, as the unit's documentation asks);
 5. the stop condition of the manoeuvre.
 
-The fixed-step integrator detects the slip-speed zero crossing by the sign change over a
-step; the variable-step integrator locates it as an event, so both switch at the same
+The fixed-step integrator locates the slip-speed zero crossing inside a step
+(:func:`clutch_crossing`, :mod:`awdcli.sim.fixed_step`) and also checks the sign change over
+a step; the variable-step integrator locates it as an event, so both switch at the same
 physical condition.
 """
 
@@ -101,6 +102,42 @@ def stuck_margin(t, x, dd, P, nch):
 
 
 @numba.njit(cache=True)
+def clutch_crossing(x, dd, P, dx, h, clutch_cmd):
+    """Time within a step ``h`` [s] at which a slipping clutch's slip is predicted to cross zero.
+
+    Linear prediction from the slip ``s = w_e - w_t`` and its rate from the step's first
+    stage ``dx``; -1 when the clutch is stuck, open, in neutral, or the slip does not change
+    sign within the step (or the gearbox input has no speed state).
+    """
+    if dd[DD_CLUTCH_LOCKED] > 0.5 or clutch_cmd <= 0.0 or int(dd[DD_DT_GEAR]) <= 0 or P.gbin_state < 0:
+        return -1.0
+    ie = IX_DT + P.engine_state
+    ig = IX_DT + P.gbin_state
+    s = x[ie] - x[ig]
+    ds = dx[ie] - dx[ig]
+    if s == 0.0:
+        return 0.0
+    if s * ds >= 0.0 or abs(s) > abs(ds) * h:
+        return -1.0
+    return -s / ds
+
+
+@numba.njit(cache=True)
+def try_stick(t, x, dd, P, nch):
+    """Stick a slipping clutch at ``(t, x)`` if the stuck mode's margin is >= 0 (eq. 4.82-4.83).
+
+    On sticking the driveline speeds are projected onto the stuck constraint (in place) and
+    True is returned.
+    """
+    if stuck_margin(t, x, dd, P, nch) >= 0.0:
+        dd[DD_CLUTCH_LOCKED] = 1.0
+        project_driveline(x, P, int(dd[DD_DT_GEAR]), True)
+        dd[DD_PREV_SLIP] = 0.0
+        return True
+    return False
+
+
+@numba.njit(cache=True)
 def update_unit_modes(x, ch, visco, P):
     """Switch the visco-lock units' hump modes at state ``x`` with channel row ``ch``."""
     if visco is None:
@@ -161,13 +198,11 @@ def update_modes_into(t, x, dd, P, dx, ch, ev):
         s0 = dd[DD_PREV_SLIP]
         cmd_clutch = ch[CH_CLUTCH_CMD]
         crossed = s * s0 <= 0.0 or abs(s) < SLIP_TOL
+        dd[DD_PREV_SLIP] = s
         if crossed and cmd_clutch > 0.0 and int(dd[DD_DT_GEAR]) > 0:
-            if stuck_margin(t, x, dd, P, ch.shape[0]) >= 0.0:
-                dd[DD_CLUTCH_LOCKED] = 1.0
-                project_driveline(x, P, int(dd[DD_DT_GEAR]), True)
+            if try_stick(t, x, dd, P, ch.shape[0]):
                 flags |= FLAG_CLUTCH_LOCK
                 current = False
-        dd[DD_PREV_SLIP] = s
     # a unit's mode switch changes its torque; the plate clamp it may apply in place does
     # not (the unit kernel clamps the plate position itself, awdcli.visco.unit.unit_rhs)
     if update_unit_modes(x, ch, P.visco, P):

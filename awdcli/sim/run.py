@@ -25,6 +25,7 @@ import pandas as pd
 from awdcli.errors import SimulationError
 from awdcli.sim.driver import SPEED_OPEN, XD_INTEGRAL
 from awdcli.sim import channels as C
+from awdcli.sim.energy import energy_audit
 from awdcli.sim.build import Model, build_model
 from awdcli.sim.equilibrium import static_equilibrium
 from awdcli.sim.integrate import integrate_ivp, integrate_rk4
@@ -38,7 +39,8 @@ RPM = 2.0 * np.pi / 60.0
 def cruise_throttle(model: Model, x: np.ndarray, dd: np.ndarray, vehicle) -> float:
     """Throttle that balances the resistance at the initial state (controller preset) [-].
 
-    Resistance: the tyres' net longitudinal forces at free rolling plus aerodynamic drag,
+    Resistance: the tyres' net longitudinal forces at free rolling plus aerodynamic drag and
+    the grade resistance ``m g sin(grade) cos(camber)``,
     carried to the engine through the overall ratio of the held gear; the throttle follows
     from the engine law of the vehicle file, ``M = u (M_full + M_f) - M_f``.
     """
@@ -46,10 +48,15 @@ def cruise_throttle(model: Model, x: np.ndarray, dd: np.ndarray, vehicle) -> flo
     fx = sum(ch[C.CH_WHEEL0 + C.N_W * i + C.CH_W_FX] for i in range(4))
     veh = model.P.veh
     u = float(model.stage.initial_speed_mps)
-    res = max(0.0, -fx + 0.5 * veh.air_density_kgpm3 * veh.drag_coefficient * veh.frontal_area_m2 * u * u)
+    m = veh.sprung_mass_kg + float(np.sum(veh.unsprung_mass_kg))
+    res = max(0.0, -fx + 0.5 * veh.air_density_kgpm3 * veh.drag_coefficient * veh.frontal_area_m2 * u * u
+              + m * veh.g_mps2 * np.sin(model.P.grade) * np.cos(model.P.camber))
     gear = int(model.stage.gear)
     e = vehicle.engine
-    ratio = (vehicle.gearbox.ratios[gear - 1] * vehicle.transfer_case.ratio * vehicle.axle_differentials.rear_ratio)
+    tc = vehicle.transfer_case
+    rng = model.stage.transfer_range
+    tr = tc.ratio if rng is None else (tc.low_ratio if rng == "low" else tc.high_ratio)
+    ratio = vehicle.gearbox.ratios[gear - 1] * tr * vehicle.axle_differentials.rear_ratio
     eta = vehicle.gearbox.efficiencies[gear - 1]
     w_e = float(model.stage.initial_speed_mps / vehicle.tyre.dynamic_radius_m * ratio)
     m_need = res * vehicle.tyre.dynamic_radius_m / (ratio * eta)
@@ -149,7 +156,8 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
         model, x0, dd0 = prepare(case, st)
         frame, ev, t_end, n = run_stage(model, x0, dd0, case.solver, progress, offset, total)
         n_rhs += n
-        if t_end < st.duration_s - 1e-9:
+        stopped = t_end < st.duration_s - 1e-9
+        if stopped:
             terminated = "stop condition reached"
         if len(stages) > 1:
             frame = frame.copy()
@@ -163,7 +171,10 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
         info.append({"label": st.label, "target_speed_kmh": st.target_speed_mps * 3.6, "gear": st.gear,
                      "start_s": offset, "end_s": offset + t_end})
         offset += t_end
+        if stopped and st.last_if_stopped:
+            break
     channels = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
+    audit = energy_audit(channels)
     wall = time.perf_counter() - t_wall
     sim_s = float(offset)
     solver = case.solver
@@ -180,6 +191,8 @@ def run_stages(case, stages: list[Stage], progress: Optional[Callable[[float, fl
         "terminated": terminated,
         "n_rhs": int(n_rhs),
         "stages": info,
+        "energy_J": {**audit["terms"], "residual_J": audit["residual_J"], "turnover_J": audit["turnover_J"]},
+        "energy_residual_pct": audit["energy_residual_pct"],
     }
     return SimResult(channels=channels, meta=meta)
 

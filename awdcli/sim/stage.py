@@ -49,6 +49,11 @@ class Stage:
         Times where the driver's inputs have kinks or jumps [s].
     transfer_range : str or None
         Transfer-box range for this stage (``"high"``/``"low"``; None: the vehicle file's).
+    grade_rad, camber_rad : float
+        Road grade (positive uphill) and camber (positive raising the left side) [rad]
+        (eq. 4.53-4.54).
+    last_if_stopped : bool
+        When the stop condition ends this stage, the stages after it are not run.
     """
 
     driver: DriverParams
@@ -63,5 +68,8 @@ class Stage:
     label: str = ""
     breaks: np.ndarray = field(default_factory=lambda: np.zeros(0))
     transfer_range: str | None = None
+    grade_rad: float = 0.0
+    camber_rad: float = 0.0
+    last_if_stopped: bool = False
 
 __all__ = ["LAUNCH_ENGAGE_S", "STOP_NONE", "STOP_SLIP", "Stage"]

@@ -12,8 +12,9 @@ from awdcli.study.runner import CaseOutcome
 
 
 def summary_table(study, outcomes: Sequence[CaseOutcome]) -> pd.DataFrame:
-    """``case_id``, the varied values, layout/soil/manoeuvre, the metrics, ``status``,
-    ``wall_time_s`` and ``hash``; rows in case order."""
+    """``case_id``, the varied values, layout/soil/manoeuvre, the metrics, the run's
+    ``energy_residual_pct`` (:mod:`awdcli.sim.energy`), ``status``, ``wall_time_s`` and
+    ``hash``; rows in case order."""
     varied = list(study.spec.matrix)
     desc = [d for d in ("layout", "soil", "manoeuvre") if d not in varied]
     metric_cols: list[str] = []
@@ -27,17 +28,18 @@ def summary_table(study, outcomes: Sequence[CaseOutcome]) -> pd.DataFrame:
         row.update({k: case.varied.get(k) for k in varied})
         row.update({d: case.descriptors.get(d) for d in desc})
         row.update({m: o.metrics.get(m, np.nan) for m in metric_cols})
+        row["energy_residual_pct"] = (o.meta or {}).get("energy_residual_pct", np.nan)
         row["status"] = o.status
         row["wall_time_s"] = round(float(o.wall_time_s), 3)
         row["hash"] = case.case_hash[:16]
         rows.append(row)
-    cols = ["case_id", *varied, *desc, *metric_cols, "status", "wall_time_s", "hash"]
+    cols = ["case_id", *varied, *desc, *metric_cols, "energy_residual_pct", "status", "wall_time_s", "hash"]
     df = pd.DataFrame(rows, columns=cols)
     for k in varied:  # one type per column (Parquet): mixed values become their labels
         kinds = {type(v) for v in df[k] if v is not None}
         if len(kinds) > 1 and not kinds <= {int, float}:
             df[k] = df[k].map(lambda v: None if v is None else str(v))
-    for m in metric_cols:
+    for m in [*metric_cols, "energy_residual_pct"]:
         df[m] = pd.to_numeric(df[m], errors="coerce").astype(float)
     return df
 

@@ -344,48 +344,74 @@ def chassis_rhs(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, params, grade: floa
     return dx, aux
 
 
-def mechanical_energy(x, params, tyre_rate_Npm=None, grade: float = 0.0, camber: float = 0.0) -> float:
-    """Kinetic plus potential energy of body and unsprung masses [J].
+@njit(cache=True)
+def chassis_energy(x, params, grade, camber):
+    """Kinetic plus potential energy of body and unsprung masses [J] (compiled).
 
     Kinetic energy of the sprung mass (translation and rotation with the full tensor), of
     the unsprung vertical motion and (``carry_unsprung``) of their road-plane motion; the
     gravity potential (the unsprung masses' road-plane weight share acting at their body
-    attachment points, their normal share at the hub heights); the spring energy
-    ``preload s + K s^2 / 2`` (relative to the design position) and, if ``tyre_rate_Npm``
-    [N/m] (4,) is given, the energy of linear tyre springs that carry the static wheel
-    loads at the design hub heights.  Dampers and tyre forces outside these springs do work
-    not counted here.
+    attachment points, their normal share at the hub heights) and the spring energy
+    ``preload s + K s^2 / 2`` (relative to the design position).
+
+    Parameters
+    ----------
+    x : (20,) chassis state
+    params : VehicleParams
+    grade, camber : road angles [rad]
     """
     R = np.empty((3, 3))
     rotation_matrix(x[3], x[4], x[5], R)
-    vel = np.asarray(x[6:12], dtype=np.float64)
-    J = params.inertia_kgm2.reshape(3, 3)
-    ke = 0.5 * params.sprung_mass_kg * float(vel[:3] @ vel[:3]) + 0.5 * float(vel[3:] @ J @ vel[3:])
-    ke += 0.5 * float(np.sum(params.unsprung_mass_kg * np.asarray(x[16:20]) ** 2))
-    if params.carry_unsprung:
-        n_b = R[2, :]
-        for i in range(4):
-            ri = np.array([params.corner_x_m[i], params.corner_y_m[i], params.corner_z_m[i]])
-            vi = vel[:3] + np.cross(vel[3:], ri)
-            vi = vi - n_b * float(n_b @ vi)
-            ke += 0.5 * params.unsprung_mass_kg[i] * float(vi @ vi)
+    vel = np.empty(6)
+    for k in range(6):
+        vel[k] = x[6 + k]
+    J = params.inertia_kgm2
+    p, q, r = vel[3], vel[4], vel[5]
+    ke = 0.5 * params.sprung_mass_kg * (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2])
+    ke += 0.5 * (p * (J[0] * p + J[1] * q + J[2] * r) + q * (J[3] * p + J[4] * q + J[5] * r)
+                 + r * (J[6] * p + J[7] * q + J[8] * r))
     n = np.empty(3)
     gravity_direction(grade, camber, n)
     g = params.g_mps2
-    # gravity potential: -m g n . position (road frame), unsprung along the road normal only
-    pe = -params.sprung_mass_kg * g * float(n @ np.asarray(x[0:3]))
-    pe += -float(np.sum(params.unsprung_mass_kg * g * n[2] * np.asarray(x[12:16])))
+    pe = -params.sprung_mass_kg * g * (n[0] * x[0] + n[1] * x[1] + n[2] * x[2])
+    nb0, nb1, nb2 = R[2, 0], R[2, 1], R[2, 2]
     for i in range(4):
-        ri = np.array([params.corner_x_m[i], params.corner_y_m[i], params.corner_z_m[i]])
-        ci = np.asarray(x[0:3]) + R @ ri
-        pe += -params.unsprung_mass_kg[i] * g * float(n[0] * ci[0] + n[1] * ci[1])
+        mu = params.unsprung_mass_kg[i]
+        ke += 0.5 * mu * x[16 + i] * x[16 + i]
+        rx, ry, rz = params.corner_x_m[i], params.corner_y_m[i], params.corner_z_m[i]
+        if params.carry_unsprung:
+            vx = vel[0] + q * rz - r * ry
+            vy = vel[1] + r * rx - p * rz
+            vz = vel[2] + p * ry - q * rx
+            vn = nb0 * vx + nb1 * vy + nb2 * vz
+            vx -= nb0 * vn
+            vy -= nb1 * vn
+            vz -= nb2 * vn
+            ke += 0.5 * mu * (vx * vx + vy * vy + vz * vz)
+        pe -= mu * g * n[2] * x[12 + i]
+        cx = x[0] + R[0, 0] * rx + R[0, 1] * ry + R[0, 2] * rz
+        cy = x[1] + R[1, 0] * rx + R[1, 1] * ry + R[1, 2] * rz
+        pe -= mu * g * (n[0] * cx + n[1] * cy)
     Z = np.empty(4)
     dZ = np.empty(4)
-    corner_points(float(x[2]), R, np.ascontiguousarray(vel), params, Z, dZ)
-    s = np.asarray(x[12:16]) - Z
-    pe += float(np.sum(params.spring_preload_N * s + 0.5 * params.spring_rate_Npm * s**2))
+    corner_points(x[2], R, vel, params, Z, dZ)
+    for i in range(4):
+        si = x[12 + i] - Z[i]
+        pe += params.spring_preload_N[i] * si + 0.5 * params.spring_rate_Npm[i] * si * si
+    return ke + pe
+
+
+def mechanical_energy(x, params, tyre_rate_Npm=None, grade: float = 0.0, camber: float = 0.0) -> float:
+    """Kinetic plus potential energy of body and unsprung masses [J].
+
+    :func:`chassis_energy` and, if ``tyre_rate_Npm`` [N/m] (4,) is given, the energy of
+    linear tyre springs that carry the static wheel loads at the design hub heights.
+    Dampers and tyre forces outside these springs do work not counted here.
+    """
+    xa = np.ascontiguousarray(x[:N_CHASSIS_STATE], dtype=np.float64)
+    e = chassis_energy(xa, params, float(grade), float(camber))
     if tyre_rate_Npm is not None:
         k = np.asarray(tyre_rate_Npm, dtype=np.float64)
-        d = params.hub_height_m - np.asarray(x[12:16])  # extra tyre deflection
-        pe += float(np.sum(static_corner_loads(params) * d + 0.5 * k * d**2))
-    return ke + pe
+        d = params.hub_height_m - xa[12:16]  # extra tyre deflection
+        e += float(np.sum(static_corner_loads(params) * d + 0.5 * k * d**2))
+    return e

@@ -6,6 +6,7 @@ them, with SI counterparts.
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal, Optional, Union
 
 from pydantic import Field, computed_field, model_validator
@@ -24,8 +25,30 @@ class SpeedControl(Model):
     kd: NonNegative = Field(0.0, description="derivative gain [s/m]")
 
 
+class Road(Model):
+    """Road plane under the vehicle (eq. 4.53-4.54): grade and camber, constant over the run."""
+
+    grade_pct: Finite = Field(0.0, ge=-100.0, le=100.0,
+                              description="road grade, 100 tan(inclination), positive uphill [%]")
+    camber_deg: Finite = Field(0.0, ge=-30.0, le=30.0,
+                               description="road camber, positive raising the left side [deg]")
+
+    @computed_field
+    @property
+    def grade_rad(self) -> float:
+        """Road inclination [rad]."""
+        return math.atan(self.grade_pct / 100.0)
+
+    @computed_field
+    @property
+    def camber_rad(self) -> float:
+        """Road camber [rad]."""
+        return math.radians(self.camber_deg)
+
+
 class _Base(Model):
     duration_s: Positive = Field(description="simulated duration [s]")
+    road: Road = Field(default_factory=Road, description="road grade and camber")
 
     def max_steer_deg(self) -> float:
         """Largest absolute road-wheel angle the manoeuvre asks for [deg]."""
@@ -86,6 +109,40 @@ class DrawbarPull(_SpeedHeld):
     transfer_range: Literal["high", "low"] = Field(
         "low", description="transfer-box range; the lowest gear is first gear in the low range (6.2.1)"
     )
+
+
+class Gradeability(_SpeedHeld):
+    """Steepest grade climbed at a steady crawl: one stage per grade, from ``first_grade_pct``
+    (default ``grade_step_pct``) up in steps of ``grade_step_pct`` to ``max_grade_pct``, each
+    started on its grade at the crawl speed; the run ends at the first grade the vehicle
+    cannot climb."""
+
+    type: Literal["gradeability"] = "gradeability"
+    duration_s: Positive = Field(4.0, description="simulated duration per grade [s]")
+    speed_kmh: Positive = 3.0
+    gear: Gear = 1
+    grade_step_pct: Positive = Field(5.0, le=50.0, description="grade step between the stages [%]")
+    first_grade_pct: Optional[Positive] = Field(None, le=100.0, description="grade of the first stage [%]; "
+                                                "default grade_step_pct")
+    max_grade_pct: Positive = Field(100.0, le=100.0, description="steepest grade tried [%]")
+    stop_slip: Positive = Field(0.9, le=1.0, description="mean driven-wheel slip at which a grade is not climbed [-]; "
+                                "so is a grade on which the vehicle comes to a standstill")
+    transfer_range: Literal["high", "low"] = Field("low", description="transfer-box range")
+
+    @model_validator(mode="after")
+    def _grades(self) -> "Gradeability":
+        if self.road.grade_pct != 0.0:
+            raise ValueError("road.grade_pct: the gradeability test sets the grade itself; leave it 0")
+        first = self.grade_step_pct if self.first_grade_pct is None else self.first_grade_pct
+        if first > self.max_grade_pct:
+            raise ValueError("the first grade (first_grade_pct or grade_step_pct) must not exceed max_grade_pct")
+        return self
+
+    def grades_pct(self) -> list[float]:
+        """Grades of the stages [%]."""
+        first = self.grade_step_pct if self.first_grade_pct is None else self.first_grade_pct
+        n = int(math.floor((self.max_grade_pct - first) / self.grade_step_pct + 1e-9)) + 1
+        return [round(first + self.grade_step_pct * k, 9) for k in range(n)]
 
 
 class StepSteer(_SpeedHeld):
@@ -199,13 +256,14 @@ class Custom(_Base):
 
 
 Manoeuvre = Annotated[
-    Union[Acceleration, DrawbarPull, StepSteer, LaneChange, RampSteer, SteadyState, Custom],
+    Union[Acceleration, DrawbarPull, Gradeability, StepSteer, LaneChange, RampSteer, SteadyState, Custom],
     Field(discriminator="type"),
 ]
 
 MANOEUVRE_TYPES: dict[str, type] = {
     "acceleration": Acceleration,
     "drawbar_pull": DrawbarPull,
+    "gradeability": Gradeability,
     "step_steer": StepSteer,
     "lane_change": LaneChange,
     "ramp_steer": RampSteer,

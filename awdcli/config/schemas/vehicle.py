@@ -83,6 +83,11 @@ class DimensionsConfig(Model):
     overall_length_m: Positive = Field(description="overall length [m]")
     width_m: Positive = Field(description="overall width [m]")
     height_m: Positive = Field(description="overall height with the fitted tyres [m]")
+    hitch_height_m: Positive = Field(
+        0.376, description="height of the towing hitch above the ground at the design position [m]; "
+        "default a low hitch at about the rear hub height (6.2.1: set low to minimise load transfer)")
+    hitch_behind_rear_axle_m: NonNegative = Field(
+        0.9, description="longitudinal distance of the towing hitch behind the rear axle [m]")
 
 
 class MassConfig(Model):
@@ -221,6 +226,10 @@ class SuspensionConfig(Model):
 
     front: AxleSuspensionConfig
     rear: AxleSuspensionConfig
+    axle_torque_reaction: bool = Field(
+        True, description="live beam axles: the drive-shaft and brake torques on the wheels are reacted "
+        "on the body through the axle housings (their pitch couple moves the tyre force's moment to "
+        "the ground); false: the thesis's loads (eq. 4.42-4.45, tyre forces at the hubs, no couple)")
 
 
 class TyreConfig(Model):

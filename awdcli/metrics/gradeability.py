@@ -4,10 +4,9 @@ The ``gradeability`` manoeuvre (:mod:`awdcli.manoeuvres.plan`) runs one stage pe
 steepest last, and ends at the first grade it cannot climb.  The controller holds the driven
 wheels' circumferential speed, so on a steep grade the vehicle crawls at ``(1 - slip)`` times
 the target.  A grade counts as climbed when at the end of its stage the vehicle still moves
-at ``CLIMB_SPEED_FRACTION`` of the target speed or more and is no longer slowing down (mean
-acceleration over the last ``STEADY_WINDOW_S`` above ``-STEADY_DECEL_MPS2``); a grade that is
-not climbed ends at a standstill or with the driven wheels at the stop slip (a tenth of the
-target speed at the default 0.9).
+at ``CLIMB_SPEED_FRACTION`` of the target speed or more: a grade that is not climbed ends at
+a standstill or with the driven wheels at the stop slip (a tenth of the target speed at the
+default 0.9).
 """
 
 from __future__ import annotations
@@ -20,10 +19,6 @@ from awdcli.metrics.series import FRONT, REAR, col, has
 
 #: Fraction of the target speed the vehicle must still hold at the end of a climbed grade [-].
 CLIMB_SPEED_FRACTION = 0.2
-#: Window at the end of a stage over which the vehicle must not be slowing down [s].
-STEADY_WINDOW_S = 1.0
-#: Largest mean deceleration in that window of a grade still climbed [m/s^2].
-STEADY_DECEL_MPS2 = 0.05
 #: Driven-axle slip above which an axle counts as spinning at the limit [-].
 SPIN_SLIP = 0.5
 
@@ -47,14 +42,9 @@ def gradeability_metrics(ch: pd.DataFrame, ctx: MetricContext) -> dict[str, floa
            "limit_slip_rear": float("nan"), "limit_throttle": float("nan")}
     for g in _stages(ch):
         grade = float(col(g, "road_grade_pct")[-1])
-        t = col(g, "time_s")
-        speed = col(g, "speed_kmh") / 3.6
-        v = float(speed[-1])
-        target = float(col(g, "target_speed_kmh")[-1]) / 3.6
-        last = t >= t[-1] - STEADY_WINDOW_S
-        span = float(t[-1] - t[last][0])
-        decel = (float(speed[last][0]) - v) / span if span > 0 else float("inf")
-        if v >= CLIMB_SPEED_FRACTION * target and decel < STEADY_DECEL_MPS2 and span >= 0.5 * STEADY_WINDOW_S:
+        v = float(col(g, "speed_kmh")[-1])
+        target = float(col(g, "target_speed_kmh")[-1])
+        if v >= CLIMB_SPEED_FRACTION * target:
             best = max(best, grade)
             continue
         out["limit_grade_pct"] = grade

@@ -121,7 +121,7 @@ def test_manoeuvre_thesis_defaults():
     assert (lc.speed_kmh, lc.duration_s) == (60.0, 18.0)
     assert MAN.validate_python({"type": "ramp_steer"}).speed_kmh == 40.0
     assert MAN.validate_python({"type": "steady_state"}).speeds_kmh == [20.0, 40.0, 60.0, 80.0]
-    assert set(MANOEUVRE_TYPES) == {"acceleration", "drawbar_pull", "step_steer", "lane_change",
+    assert set(MANOEUVRE_TYPES) == {"acceleration", "drawbar_pull", "gradeability", "step_steer", "lane_change",
                                     "ramp_steer", "steady_state", "custom"}
 
 
@@ -182,3 +182,15 @@ def test_counts_are_whole_numbers():
         load_device({"base": "vc", "inner_plate": {"count": 27.5}})
     assert e.value.field == "inner_plate.count"
     assert load_device({"base": "vc", "inner_plate": {"count": 20}}).n_shear_surfaces == 40
+
+
+def test_road_grade_and_camber_on_every_manoeuvre():
+    for kind in MANOEUVRE_TYPES:
+        m = MAN.validate_python({"type": kind, "duration_s": 5.0})
+        assert (m.road.grade_pct, m.road.camber_deg) == (0.0, 0.0)
+    m = MAN.validate_python({"type": "step_steer", "road": {"grade_pct": 10.0, "camber_deg": -3.0}})
+    assert m.road.grade_rad == pytest.approx(math.atan(0.1))
+    assert m.road.camber_rad == pytest.approx(math.radians(-3.0))
+    for bad in ({"grade_pct": 150.0}, {"camber_deg": 40.0}, {"grade": 5.0}):
+        with pytest.raises(ValidationError):
+            MAN.validate_python({"type": "acceleration", "road": bad})

@@ -20,6 +20,7 @@ def context_from_case(case: CaseConfig) -> MetricContext:
         mass_kg=float(v.mass.gross_mass_kg),
         drag_factor_N_per_mps2=0.5 * float(aero.air_density_kg_per_m3) * float(aero.drag_coefficient)
         * float(aero.frontal_area_m2),
+        grade_rad=float(case.manoeuvre.road.grade_rad),
     )
 
 

@@ -122,3 +122,28 @@ def test_thesis_loads_without_reaction_couples_remain_an_option():
     ch = run_case(case).channels
     measured, pred, _s, _st = _closed_form(case, ch, 0.0, 0.0, window_s=0.3)
     assert measured < 0.8 * pred  # the couple is missing: the rear gains too little
+
+
+def test_hitch_is_in_the_vehicle_file_and_shown():
+    from typer.testing import CliRunner
+
+    from awdcli.cli.app import app
+
+    r = CliRunner().invoke(app, ["show", "vehicle", "defender110"])
+    assert r.exit_code == 0, r.output
+    assert "hitch_height_m: 0.376" in r.stdout
+    assert "hitch_behind_rear_axle_m: 0.9" in r.stdout
+    assert "axle_torque_reaction: true" in r.stdout
+    # the hitch point the model uses follows the file
+    from awdcli.manoeuvres.plan import plan_manoeuvre
+    from awdcli.sim.build import build_model
+
+    case = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-O-O",
+                      "manoeuvre": {"type": "custom", "duration_s": 1.0},
+                      "overrides": {"vehicle.dimensions.hitch_height_m": 0.6,
+                                    "vehicle.dimensions.hitch_behind_rear_axle_m": 0.5}})
+    (stage,) = plan_manoeuvre(case.manoeuvre, case.vehicle)
+    hitch = build_model(case, stage).P.hitch
+    v = case.vehicle
+    assert hitch[0] == pytest.approx(-(v.dimensions.wheelbase_m - v.sprung_cg_to_front_axle_m + 0.5))
+    assert hitch[2] == pytest.approx(0.6 - v.inertia.cg_height_m)

@@ -101,8 +101,10 @@ def test_standing_start_rk4_substeps_and_lsoda_agree():
 
 
 def test_switch_times_converge_with_the_step():
-    """In the anti-stall regime the second up-shift of RK4 is late by about 60 ms at 1 ms and
-    the error halves with the step (first order), towards the time solve_ivp's event finds."""
+    """In the anti-stall regime the second up-shift of RK4 agrees with the time solve_ivp's
+    event finds within about one step (a switch takes effect at a step boundary) at 1 ms and
+    0.5 ms steps (before the clutch's zero crossing was located inside the step, the slipping
+    clutch chattered and the shift was about 60 ms late)."""
     man = {"type": "acceleration", "duration_s": 2.6, "initial_speed_kmh": 10.0, "upshift_speed_rpm": 1800.0}
 
     def second_shift(method, **kw):
@@ -115,8 +117,8 @@ def test_switch_times_converge_with_the_step():
     ref = second_shift("LSODA")
     e1 = ref - second_shift("rk4", step_s=1e-3)
     e2 = ref - second_shift("rk4", step_s=5e-4)
-    assert 0.0 < e2 < e1 < 0.1
-    assert 0.35 < e2 / e1 < 0.65
+    assert abs(e1) < 1.5e-3
+    assert abs(e2) < 1.0e-3
 
 
 def test_free_rolling_wheel_is_stable_at_low_speed():

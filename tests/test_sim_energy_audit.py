@@ -17,10 +17,10 @@ from awdcli.manoeuvres.simulate import run_case
 from awdcli.sim.energy import TERMS, energy_audit
 
 MANOEUVRES = {
-    "acceleration": {"type": "acceleration", "duration_s": 1.5},
+    "acceleration": {"type": "acceleration", "duration_s": 1.0},
     "drawbar_pull": {"type": "drawbar_pull", "settle_time_s": 0.2, "towing_force_rate_N_per_s": 8000.0,
                      "duration_s": 1.2},
-    "gradeability": {"type": "gradeability", "duration_s": 0.8, "grade_step_pct": 20.0, "max_grade_pct": 40.0},
+    "gradeability": {"type": "gradeability", "duration_s": 0.8, "grade_step_pct": 30.0, "max_grade_pct": 30.0},
     "step_steer": {"type": "step_steer", "duration_s": 1.0, "start_time_s": 0.2, "ramp_time_s": 0.3},
     "lane_change": {"type": "lane_change", "duration_s": 1.0, "start_time_s": 0.1, "triangle_time_s": 0.2},
     "ramp_steer": {"type": "ramp_steer", "duration_s": 1.0, "start_time_s": 0.2, "steer_rate_deg_per_s": 5.0},

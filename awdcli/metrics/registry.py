@@ -16,7 +16,7 @@ from typing import Callable, Iterable
 import numpy as np
 import pandas as pd
 
-from awdcli.metrics import acceleration, devices, handling, traction
+from awdcli.metrics import acceleration, devices, gradeability, handling, traction
 from awdcli.metrics.context import MetricContext
 from awdcli.metrics.series import MissingChannel
 
@@ -99,6 +99,14 @@ _EFFICIENCY = (
        "drawbar pull at the largest tractive efficiency"),
     _m("{kind}_efficiency_at_{x}kN", rf"(transmission|slip|motion|tractive)_efficiency_at_{_NUM}kN", "-",
        "transmission, slip, motion or tractive efficiency at a drawbar pull of x kN (2, 4, 6, 8 and any x named)"),
+)
+_GRADEABILITY = (
+    _m("max_grade_pct", r"max_grade_pct", "%", "steepest grade climbed at the crawl speed (gradeability test)"),
+    _m("limit_grade_pct", r"limit_grade_pct", "%", "first grade not climbed (empty if every grade was climbed)"),
+    _m("limit_slip_{axle}", r"limit_slip_(front|rear)", "-",
+       "slip of the front or rear axle on the first grade not climbed (which axle limits)"),
+    _m("limit_throttle", r"limit_throttle", "-",
+       "throttle on the first grade not climbed (near 1: the engine limits)"),
 )
 _ACCELERATION = (
     _m("time_to_{V}kmh_s", rf"time_to_{_NUM}kmh_s", "s",
@@ -189,6 +197,8 @@ GROUPS: dict[str, MetricGroup] = {
                     "quasi-steady drawbar pull (eq. 6.28), slip at its maximum, drawbar power, axle and wheel forces"),
         MetricGroup("efficiency", traction.efficiency_metrics, _EFFICIENCY,
                     "tractive efficiency and its factors (eq. 6.29-6.32) at its maximum and at pull levels"),
+        MetricGroup("gradeability", gradeability.gradeability_metrics, _GRADEABILITY,
+                    "steepest grade climbed at a crawl, and the axle slips and throttle on the first grade not climbed"),
         MetricGroup("acceleration", acceleration.acceleration_metrics, _ACCELERATION,
                     "time and distance to speeds, maximum speed and acceleration (per gear)"),
         MetricGroup("handling", handling.ramp_steer_metrics, _HANDLING,
@@ -225,6 +235,7 @@ def unit_of(name: str) -> str:
 DEFAULT_GROUPS: dict[str, tuple[str, ...]] = {
     "acceleration": ("acceleration", "devices"),
     "drawbar_pull": ("traction", "efficiency", "devices"),
+    "gradeability": ("gradeability", "devices"),
     "ramp_steer": ("handling", "devices"),
     "steady_state": ("steady_state", "devices"),
     "step_steer": ("step_steer", "devices"),

@@ -181,7 +181,8 @@ def test_counts_are_whole_numbers():
     with pytest.raises(InputError) as e:
         load_device({"base": "vc", "inner_plate": {"count": 27.5}})
     assert e.value.field == "inner_plate.count"
-    assert load_device({"base": "vc", "inner_plate": {"count": 20}, "outer_plate": {"count": 21}}).n_shear_surfaces == 40
+    assert load_device({"base": "vc", "inner_plate": {"count": 20}, "outer_plate": {"count": 21},
+                        "spacer": {"count": 19}}).n_shear_surfaces == 40
 
 
 def test_road_grade_and_camber_on_every_manoeuvre():

@@ -5,7 +5,8 @@ What is frozen
 --------------
 Every study behind docs/validation.md has a reduced version below (`REDUCED`): the shipped
 study file with fewer cases (a smaller matrix) and a shorter or faster manoeuvre (8 s of
-acceleration instead of 30 s, the towing force growing at 2000 instead of 500 N/s, the
+acceleration instead of 30 s, the load's capacity starting at 4 kN and growing at up to 2000
+instead of 200 N/s, without a hold, the
 ramp steer at 2 instead of 0.5 deg/s, one or two steady-state speeds), run through
 ``awdcli run`` (in process, ``--jobs 1``). Every metric of its ``summary.csv`` is compared
 with ``tests/reference/validation/<name>.json``. The device rig (`RIG`, the LSD II capacity
@@ -81,7 +82,8 @@ ROOT = Path(__file__).resolve().parents[1]
 REFERENCE_DIR = Path(__file__).resolve().parent / "reference" / "validation"
 UPDATE = os.environ.get("AWDCLI_UPDATE_REFERENCES", "") not in ("", "0")
 
-FAST_DRAWBAR = {"towing_force_rate_N_per_s": 2000.0, "duration_s": 15.0}
+FAST_DRAWBAR = {"towing_force_rate_N_per_s": 2000.0, "initial_towing_force_N": 4000.0,
+                "duration_s": 90.0, "hold_s": 0.0}
 FAST_RAMP = {"steer_rate_deg_per_s": 2.0, "duration_s": 6.0}
 
 # name -> shipped study, replaced matrix (and zip), manoeuvre changes, metrics (None: keep)
@@ -202,7 +204,8 @@ TYRE: dict[str, list[str]] = {
 }
 TYRE_COLUMNS = ["sinkage_m", "Fx_N", "drive_torque_Nm", "rolling_resistance_N"]
 
-NOT_METRICS = {"case_id", "layout", "soil", "manoeuvre", "status", "wall_time_s", "hash", "fluid"}
+NOT_METRICS = {"case_id", "layout", "soil", "manoeuvre", "status", "wall_time_s", "hash", "fluid",
+               "limit_events", "energy_residual_pct"}  # the audit is tested on its own
 
 cli = CliRunner()
 

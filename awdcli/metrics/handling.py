@@ -74,25 +74,6 @@ def neutral_steer_deg(ay_mps2: np.ndarray, speed_mps: np.ndarray, wheelbase_m: f
         return DEG * wheelbase_m * np.asarray(ay_mps2) / np.asarray(speed_mps) ** 2
 
 
-def handling_curve(ch: pd.DataFrame, ctx: MetricContext) -> pd.DataFrame:
-    """Handling diagram data: ``ay_mps2``, ``steer_deg`` and ``neutral_steer_deg``, sign-normalised.
-
-    Lateral acceleration is smoothed over ``ctx.smooth_s``; the neutral steer column is NaN
-    without a wheelbase.
-    """
-    t = time(ch)
-    steer = col(ch, "steer_deg")
-    s = _turn_sign(steer)
-    ay = s * smooth(col(ch, "ay_mps2"), t, ctx.smooth_s)
-    speed = col(ch, "speed_kmh") / 3.6
-    if ctx.wheelbase_m:
-        neutral = neutral_steer_deg(ay, speed, ctx.wheelbase_m)
-    else:
-        neutral = np.full_like(ay, np.nan)
-    return pd.DataFrame({"time_s": t, "ay_mps2": ay, "steer_deg": s * steer,
-                         "neutral_steer_deg": neutral})
-
-
 def limit_index(ay_mps2: np.ndarray) -> int:
     """Index of the largest (sign-normalised, smoothed) lateral acceleration: the handling limit."""
     a = np.where(np.isfinite(ay_mps2), ay_mps2, -np.inf)

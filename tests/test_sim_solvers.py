@@ -125,7 +125,9 @@ def test_free_rolling_wheel_is_stable_at_low_speed():
     """The undriven front axle of RWD on loam rolls ever slower as the towing force stops
     the vehicle: its spin equation is stiffest there (fixed_step module docstring), and RK4
     with its low-speed sub-steps follows solve_ivp without force jumps."""
-    man = {"type": "drawbar_pull", "settle_time_s": 0.5, "towing_force_rate_N_per_s": 2500.0, "duration_s": 15.0}
+    # the load's capacity grows at 2500 N/s, hardly held back by the vehicle's deceleration
+    man = {"type": "drawbar_pull", "settle_time_s": 0.5, "towing_force_rate_N_per_s": 2500.0,
+           "inertia_limit": 0.5, "duration_s": 15.0}
     runs = {}
     for method in ("rk4", "LSODA"):
         case = load_case({"vehicle": "defender110", "soil": "loam", "layout": "RWD", "manoeuvre": man,

@@ -24,7 +24,8 @@ from awdcli.sample.analysis import (SAMPLE_KEY, go_table, robustness_table, sens
 from awdcli.sample.plan import PLAN_FILE, SAMPLES_FILE, TABLES
 from awdcli.study.report import read_resolved, read_summary
 
-_NOT_METRICS = {"case_id", "status", "wall_time_s", "hash", SAMPLE_KEY, "layout", "soil", "manoeuvre"}
+_NOT_METRICS = {"case_id", "status", "wall_time_s", "hash", SAMPLE_KEY, "layout", "soil", "manoeuvre",
+                "energy_residual_pct", "limit_events"}  # run diagnostics, not metrics
 
 
 @dataclass

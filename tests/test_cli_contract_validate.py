@@ -155,7 +155,17 @@ def test_show_other_kinds():
 
 LIB_FILES = {name: yaml.safe_load((ROOT / name).read_text())
              for name in ("soils/clay.yaml", "soils/sand.yaml", "fluids/lsd2.yaml", "fluids/A.yaml")}
-OPTIONAL = ("description", "notes", "shear_law", "temperature_law", "reference_temperature_C")
+def _optional_fields():
+    from awdcli.config.schemas.fluid import FluidConfig
+    from awdcli.config.schemas.soil import SoilConfig
+
+    # fields with a default (a literature soil needs no AS2TM-only coefficients, a Reece soil
+    # no kc/kphi): deleting one leaves a valid file
+    return tuple(k for m in (SoilConfig, FluidConfig) for k, f in m.model_fields.items()
+                 if not f.is_required())
+
+
+OPTIONAL = _optional_fields()
 
 
 def _numeric(data):

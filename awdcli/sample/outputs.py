@@ -14,7 +14,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from awdcli.errors import InputError
 from awdcli.outputs import save_figure, write_table
@@ -22,7 +21,7 @@ from awdcli.sample import figures as charts
 from awdcli.sample.analysis import (SAMPLE_KEY, go_table, robustness_table, sensitivity_table,
                                     uncertainty_table)
 from awdcli.sample.plan import PLAN_FILE, SAMPLES_FILE, TABLES
-from awdcli.study.report import read_resolved, read_summary
+from awdcli.study.report import read_resolved, read_run_document, read_summary
 
 _NOT_METRICS = {"case_id", "status", "wall_time_s", "hash", SAMPLE_KEY, "layout", "soil", "manoeuvre",
                 "energy_residual_pct", "limit_events"}  # run diagnostics, not metrics
@@ -44,16 +43,8 @@ def is_sampled(run_dir: str | Path) -> bool:
 
 def read_plan(run_dir: str | Path) -> dict[str, Any]:
     """The ``sample.resolved.yaml`` of a run directory."""
-    p = Path(run_dir) / PLAN_FILE
-    try:
-        doc = yaml.safe_load(p.read_text(encoding="utf-8"))
-    except OSError:
-        raise InputError(f"not a sampled run (no {PLAN_FILE})", file=Path(run_dir)) from None
-    except yaml.YAMLError as exc:
-        raise InputError(f"unreadable: {exc}", file=p) from None
-    if not isinstance(doc, dict) or "names" not in doc:
-        raise InputError("not a resolved sample file", file=p)
-    return doc
+    return read_run_document(run_dir, PLAN_FILE, "names", f"not a sampled run (no {PLAN_FILE})",
+                             "not a resolved sample file")
 
 
 def sampled_data(run_dir: str | Path, plan: dict[str, Any]) -> tuple[pd.DataFrame, list[str]]:

@@ -37,18 +37,31 @@ def read_summary(run_dir: str | Path) -> pd.DataFrame:
     raise InputError("not a run directory (no summary.parquet or summary.csv)", file=root)
 
 
-def read_resolved(run_dir: str | Path) -> dict[str, Any]:
-    """The ``study.resolved.yaml`` of a run directory."""
-    p = Path(run_dir) / RESOLVED
+def read_run_document(run_dir: str | Path, name: str, key: str, missing: str, wrong: str) -> dict[str, Any]:
+    """The YAML mapping ``name`` of a run directory, which must hold ``key``.
+
+    Raises
+    ------
+    InputError
+        ``missing`` (naming the run directory) when the file cannot be read, ``wrong`` (naming
+        the file) when it is not such a mapping, or the YAML error.
+    """
+    p = Path(run_dir) / name
     try:
         doc = yaml.safe_load(p.read_text(encoding="utf-8"))
     except OSError:
-        raise InputError(f"not a run directory (no {RESOLVED})", file=Path(run_dir)) from None
+        raise InputError(missing, file=Path(run_dir)) from None
     except yaml.YAMLError as exc:
         raise InputError(f"unreadable: {exc}", file=p) from None
-    if not isinstance(doc, dict) or "cases" not in doc:
-        raise InputError("not a resolved study file", file=p)
+    if not isinstance(doc, dict) or key not in doc:
+        raise InputError(wrong, file=p)
     return doc
+
+
+def read_resolved(run_dir: str | Path) -> dict[str, Any]:
+    """The ``study.resolved.yaml`` of a run directory."""
+    return read_run_document(run_dir, RESOLVED, "cases", f"not a run directory (no {RESOLVED})",
+                             "not a resolved study file")
 
 
 @dataclass

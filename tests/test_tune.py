@@ -476,3 +476,17 @@ def test_shipped_tune_examples_validate_and_pick_their_samplers():
     assert sorted(vc.tune.references) == ["A", "B", "C", "D"] and len(vc.base.cases) == 4
     split = build_problem(load_tune(root / "split_and_fluid.yaml"))
     assert len(split.objectives) == 2 and isinstance(make_sampler(split), optuna.samplers.NSGAIISampler)
+
+
+def test_a_constraint_on_the_energy_residual_is_accepted(tmp_path):
+    # energy_residual_pct is a run diagnostic of every summary (docs/model.md), not a metric
+    # group, and the example of a constraint
+    p = tmp_path / "t.yaml"
+    p.write_text(
+        "kind: study\nname: energy\nbase:\n  vehicle: defender110\n  soil: clay\n  layout: O-VC-O\n"
+        "  manoeuvre: {type: acceleration, duration_s: 2.0}\n"
+        "tune:\n  variables:\n    - {path: fluids.centre.nominal_viscosity_m2_per_s, low: 0.003, high: 10.0, scale: log}\n"
+        "  objectives:\n    - {metric: max_speed_kmh, goal: maximize}\n"
+        "  constraints:\n    - {metric: energy_residual_pct, max: 1.0}\n  budget: {trials: 2}\n")
+    r = invoke("validate", p)
+    assert r.exit_code == 0, r.stderr

@@ -22,9 +22,10 @@ from awdcli.sample.analysis import (SAMPLE_KEY, go_table, robustness_table, sens
                                     uncertainty_table)
 from awdcli.sample.plan import PLAN_FILE, SAMPLES_FILE, TABLES
 from awdcli.study.report import read_resolved, read_run_document, read_summary
+from awdcli.study.tables import DIAGNOSTICS
 
 _NOT_METRICS = {"case_id", "status", "wall_time_s", "hash", SAMPLE_KEY, "layout", "soil", "manoeuvre",
-                "energy_residual_pct", "limit_events"}  # run diagnostics, not metrics
+                *DIAGNOSTICS, "limit_events"}  # run diagnostics, not metrics
 
 
 @dataclass

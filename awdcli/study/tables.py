@@ -11,6 +11,9 @@ from awdcli.metrics import rate
 from awdcli.sim.limits import describe_limit_events
 from awdcli.study.runner import CaseOutcome
 
+#: Numeric run diagnostics of the summary beside the metrics: column -> key of the run's meta.
+DIAGNOSTICS = {"energy_residual_pct": "energy_residual_pct"}
+
 
 def summary_table(study, outcomes: Sequence[CaseOutcome]) -> pd.DataFrame:
     """``case_id``, the varied values, layout/soil/manoeuvre, the metrics, the run's
@@ -30,20 +33,20 @@ def summary_table(study, outcomes: Sequence[CaseOutcome]) -> pd.DataFrame:
         row.update({k: case.varied.get(k) for k in varied})
         row.update({d: case.descriptors.get(d) for d in desc})
         row.update({m: o.metrics.get(m, np.nan) for m in metric_cols})
-        row["energy_residual_pct"] = (o.meta or {}).get("energy_residual_pct", np.nan)
+        row.update({c: (o.meta or {}).get(k, np.nan) for c, k in DIAGNOSTICS.items()})
         row["status"] = o.status
         row["limit_events"] = describe_limit_events(o.meta.get("limit_events"))
         row["wall_time_s"] = round(float(o.wall_time_s), 3)
         row["hash"] = case.case_hash[:16]
         rows.append(row)
-    cols = ["case_id", *varied, *desc, *metric_cols, "energy_residual_pct", "status", "limit_events",
+    cols = ["case_id", *varied, *desc, *metric_cols, *DIAGNOSTICS, "status", "limit_events",
             "wall_time_s", "hash"]
     df = pd.DataFrame(rows, columns=cols)
     for k in varied:  # one type per column (Parquet): mixed values become their labels
         kinds = {type(v) for v in df[k] if v is not None}
         if len(kinds) > 1 and not kinds <= {int, float}:
             df[k] = df[k].map(lambda v: None if v is None else str(v))
-    for m in [*metric_cols, "energy_residual_pct"]:
+    for m in [*metric_cols, *DIAGNOSTICS]:
         df[m] = pd.to_numeric(df[m], errors="coerce").astype(float)
     return df
 

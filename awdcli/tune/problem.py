@@ -119,6 +119,7 @@ def build_problem(source: TuneSource, runner: Runner = DEFAULT_RUNNER) -> TunePr
     """
     from awdcli.metrics.registry import group_of
     from awdcli.study.load import prepare_study
+    from awdcli.study.tables import DIAGNOSTICS
 
     file = source.file
     tune = source.tune
@@ -137,7 +138,8 @@ def build_problem(source: TuneSource, runner: Runner = DEFAULT_RUNNER) -> TunePr
     for what, items in (("objectives", tune.objectives), ("constraints", tune.constraints)):
         for i, item in enumerate(items):
             try:
-                group_of(item.metric)
+                if item.metric not in DIAGNOSTICS:  # a run diagnostic is in every summary
+                    group_of(item.metric)
             except ValueError as exc:
                 raise InputError(str(exc), file, f"tune.{what}[{i}].metric") from None
     for name, values in tune.references.items():
@@ -145,7 +147,7 @@ def build_problem(source: TuneSource, runner: Runner = DEFAULT_RUNNER) -> TunePr
         if clash:
             raise InputError(f"{clash[0]!r} is varied by the study's matrix", file, f"tune.references.{name}")
         check_values(source.study, values, file, f"tune.references.{name}")
-    metrics = [m.metric for m in [*tune.objectives, *tune.constraints]]
+    metrics = [m.metric for m in [*tune.objectives, *tune.constraints] if m.metric not in DIAGNOSTICS]
     base = prepare_study(source.study, runner=runner, metrics=metrics)
     problem = TuneProblem(source.name, source.description, source, runner, base, _rows(base))
     columns = set().union(*(r.keys() for r in problem.rows)) if problem.rows else {"case_id"}

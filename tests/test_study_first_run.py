@@ -264,6 +264,67 @@ def test_kinds_after_the_first_compile_in_parallel(tmp_path, monkeypatch):
     assert {p.read_text() for p in tmp_path.glob("*.pid")} == {str(os.getpid())}
 
 
+def _marker_part(case, part):
+    import os
+
+    with open(os.path.join(case["dir"], f"{case['soil']}.{part}.pid"), "x") as fh:
+        fh.write(str(os.getpid()))
+
+
+def parted_runner(case, progress=None):
+    return marker_runner(case, progress)
+
+
+parted_runner.warm_up = _marker_warm
+parted_runner.warm_up_key = lambda case: case["soil"]
+parted_runner.warm_up_part = _marker_part
+parted_runner.warm_up_parts = ("modes", "extra")
+
+
+def test_a_single_kind_compiles_its_parts_in_a_helper_process(tmp_path, monkeypatch):
+    import os
+
+    from awdcli.study.runner import warm_up_all
+
+    monkeypatch.setattr(runner_mod, "_WARM", set())
+    said = []
+    cases = [{"soil": "clay", "dir": str(tmp_path)}] * 3
+    assert warm_up_all(parted_runner, cases, processes=2, say=said.append) == 1
+    pids = {p.name: p.read_text() for p in tmp_path.glob("*.pid")}
+    helper = {pids["clay.modes.pid"], pids["clay.extra.pid"]}
+    assert pids["clay.pid"] == str(os.getpid()) and len(helper) == 1 and str(os.getpid()) not in helper
+    assert said and "2 part(s) of the first kind's" in said[0]
+    # with a second kind, the one helper takes the kind, not the parts
+    monkeypatch.setattr(runner_mod, "_WARM", set())
+    for p in tmp_path.glob("*.pid"):
+        p.unlink()
+    cases = [{"soil": s, "dir": str(tmp_path)} for s in ("clay", "loam")]
+    assert warm_up_all(parted_runner, cases, processes=2) == 2
+    assert sorted(p.name for p in tmp_path.glob("*.pid")) == ["clay.pid", "loam.pid"]
+    # one process: no helper, no parts
+    monkeypatch.setattr(runner_mod, "_WARM", set())
+    for p in tmp_path.glob("*.pid"):
+        p.unlink()
+    warm_up_all(parted_runner, cases[:1], processes=1)
+    assert [p.name for p in tmp_path.glob("*.pid")] == ["clay.pid"]
+
+
+def test_the_mode_kernel_part_has_the_signature_the_simulation_calls():
+    """The part compiled in a helper process must be the one the simulating process then looks
+    up: a different signature would be compiled a second time there."""
+    from awdcli.config import load_case
+    from awdcli.manoeuvres.simulate import run_case, warm_up
+    from awdcli.sim import modes as M
+
+    for solver in ({"method": "rk4"}, {"method": "LSODA"}):
+        case = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-VC-O",
+                          "manoeuvre": {"type": "acceleration", "duration_s": 1.0}, "solver": solver})
+        run_case.warm_up_part(case, "modes")
+        before = list(M.update_modes.signatures)
+        warm_up(case)
+        assert list(M.update_modes.signatures) == before
+
+
 def test_warm_up_of_a_bad_runner_leaves_the_failure_to_the_case():
     from awdcli.metrics import MetricContext
     from awdcli.metrics.registry import MetricRequest

@@ -180,6 +180,33 @@ def test_resumes_after_a_kill_without_repeating_finished_trials(tmp_path):
     assert len(interrupted) <= 1
 
 
+def test_a_trial_created_but_never_claimed_holds_no_place_of_the_budget():
+    """A process killed between Optuna's ask and its claim of the trial leaves a running trial
+    without a worker: it is not counted, and once stale it is marked interrupted."""
+    import datetime
+
+    import optuna
+
+    from awdcli.tune import search
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study()
+    dist = {"x": optuna.distributions.FloatDistribution(0.0, 1.0)}
+    done = study.ask(dist)
+    study.tell(done, 1.0)
+    study.ask(dist)  # the kill came here
+    claimed = study.ask(dist)
+    claimed.set_user_attr("worker", "otherhost:1")
+    assert search.counted(study) == 2
+    assert search.recover_interrupted(study) == 0  # just created: perhaps being claimed now
+    orphan = [t for t in study.get_trials() if t.state.name == "RUNNING" and "worker" not in t.user_attrs][0]
+    later = datetime.datetime.now() + datetime.timedelta(seconds=search.UNCLAIMED_AGE_S + 1)
+    assert search.recover_interrupted(study, now=later) == 1
+    states = {t.number: (t.state.name, t.user_attrs.get("interrupted")) for t in study.get_trials()}
+    assert states[orphan.number] == ("FAIL", True)
+    assert search.counted(study) == 2
+
+
 BAD = [
     ("    - {path: manoeuvre.speed_kmhh, low: 2, high: 30}\n", "tune.variables[0].path", "unknown path"),
     ("    - {path: manoeuvre.speed_kmh, low: 30, high: 2}\n", "tune.variables.0", "wrong way round"),

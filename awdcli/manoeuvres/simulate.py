@@ -5,7 +5,9 @@
 its pre-check: everything ``run_case`` checks before integrating, without integrating;
 ``warm_up(case)`` (also ``run_case.warm_up``) loads the compiled kernels a case uses, compiling
 them on their first use in an installation, by simulating a few steps of it, and
-``warm_up_key(case)`` says which cases share their kernels.
+``warm_up_key(case)`` says which cases share their kernels; ``warm_up_part(case, part)``
+compiles one of the parts ``run_case.warm_up_parts`` of those kernels without simulating, so that
+another process can compile it while the first one warms up.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from typing import Callable, Optional
 from awdcli.manoeuvres.plan import plan_manoeuvre
 from awdcli.sim.result import SimResult
 from awdcli.sim.build import build_model
+from awdcli.sim.precompile import PARTS, compile_part
 from awdcli.sim.run import run_stages
 
 
@@ -82,8 +85,23 @@ def warm_up_key(case) -> tuple:
     return (str(case.solver.method), len(case.layout.visco_positions()))
 
 
+def warm_up_part(case, part: str) -> None:
+    """Compile (or load) one part (:data:`awdcli.sim.precompile.PARTS`) of the kernels of
+    ``case`` from the argument types of its first stage, without simulating.
+
+    Raises
+    ------
+    awdcli.errors.AwdcliError
+        As :func:`check_case` would for this case.
+    """
+    stages = plan_manoeuvre(case.manoeuvre, case.vehicle)
+    compile_part(build_model(case, stages[0]), part)
+
+
 run_case.check = check_case  # type: ignore[attr-defined]
+run_case.warm_up_part = warm_up_part  # type: ignore[attr-defined]
+run_case.warm_up_parts = PARTS  # type: ignore[attr-defined]
 run_case.warm_up = warm_up  # type: ignore[attr-defined]
 run_case.warm_up_key = warm_up_key  # type: ignore[attr-defined]
 
-__all__ = ["run_case", "check_case", "warm_up", "warm_up_key"]
+__all__ = ["run_case", "check_case", "warm_up", "warm_up_key", "warm_up_part"]

@@ -159,18 +159,47 @@ def warm_up(runner: Runner, case: Any) -> None:
         pass
 
 
-def _warm_up_child(runner: Runner, case: Any) -> None:  # pragma: no cover - another process
-    warm_up(runner, case)
+def warm_up_part(runner: Runner, case: Any, part: str) -> None:
+    """Let ``runner`` compile one part of the kernels of ``case`` (its ``warm_up_part``
+    attribute), once per process, kernel key and part. A failure is left to the case."""
+    try:
+        name = (runner_name(runner), warm_up_key(runner, case), part)
+        if name in _WARM:
+            return
+        _WARM.add(name)
+        getattr(load_runner(runner), "warm_up_part")(case, part)
+    except Exception:  # noqa: BLE001 - the case run reports its own failure
+        pass
+
+
+def warm_up_parts(runner: Runner) -> tuple:
+    """The parts of a kind's kernels that ``runner`` compiles on their own (its
+    ``warm_up_parts`` attribute, with a callable ``warm_up_part``); empty when it has none."""
+    try:
+        fn = load_runner(runner)
+    except Exception:  # noqa: BLE001 - the case run reports a bad runner
+        return ()
+    parts = getattr(fn, "warm_up_parts", ())
+    return tuple(parts) if callable(getattr(fn, "warm_up_part", None)) else ()
+
+
+def _warm_up_child(runner: Runner, tasks: list) -> None:  # pragma: no cover - another process
+    for case, part in tasks:
+        if part is None:
+            warm_up(runner, case)
+        else:
+            warm_up_part(runner, case, part)
 
 
 def warm_up_all(runner: Runner, cases: list, processes: int = 1,
                 say: Optional[Callable[[str], None]] = None) -> int:
     """Warm up one case of each kind of ``cases`` (:func:`warm_up_key`) in this process.
 
-    When the first kind turns out to need compiling and ``processes`` > 1, the next kinds are
-    compiled at the same time in helper processes (up to ``processes - 1``), which leave their
-    kernels in the cache for this process to load; ``say`` is told so. Returns the number of
-    kinds.
+    When the first kind turns out to need compiling and ``processes`` > 1, helper processes
+    (up to ``processes - 1``) compile at the same time and leave their kernels in the cache for
+    this process to load: the next kinds, one per helper, or, while a helper would have no kind
+    of its own, the parts of the first kind's kernels that compile on their own
+    (:func:`warm_up_parts`). ``say`` is told so. Returns the number of kinds.
     """
     from awdcli.sim.compile_watch import CompileWatch
 
@@ -183,18 +212,28 @@ def warm_up_all(runner: Runner, cases: list, processes: int = 1,
     helpers: list = []
 
     def start_helpers(name: str, count: int) -> None:
-        if helpers or not rest or processes < 2:
+        if helpers or processes < 2:
+            return
+        n_help = processes - 1
+        tasks = [[(case, None)] for case in rest[:n_help]]
+        free = n_help - len(tasks)
+        parts = [(first, part) for part in warm_up_parts(runner)] if free else []
+        tasks += [parts[j::free] for j in range(min(free, len(parts)))]
+        if not tasks:
             return
         import multiprocessing
 
         ctx = multiprocessing.get_context("spawn")
-        for case in rest[: processes - 1]:
-            proc = ctx.Process(target=_warm_up_child, args=(runner, case), daemon=True)
+        for task in tasks:
+            proc = ctx.Process(target=_warm_up_child, args=(runner, task), daemon=True)
             proc.start()
             helpers.append(proc)
         if say is not None:
-            say(f"compiling the numerical kernels of {len(helpers)} more kind(s) of case "
-                "in parallel ...")
+            n_kinds = min(len(rest), n_help)
+            what = [f"{n_kinds} more kind(s) of case"] if n_kinds else []
+            if parts:
+                what.append(f"{len(parts)} part(s) of the first kind's")
+            say(f"compiling the numerical kernels of {' and '.join(what)} in parallel ...")
 
     with CompileWatch(start_helpers):
         warm_up(runner, first)

@@ -14,6 +14,7 @@ repeated.  Several ``awdcli tune`` processes on the same DIR share the study and
 
 from __future__ import annotations
 
+import datetime
 import json
 import math
 import os
@@ -231,13 +232,24 @@ def _alive(worker: str) -> bool:
     return True
 
 
-def recover_interrupted(study) -> int:
-    """Mark trials left running by dead local processes as failed and queue their values again."""
+#: A running trial without a worker after this long was created by a process that died before
+#: it could claim it [s] (claiming takes milliseconds).
+UNCLAIMED_AGE_S = 60.0
+
+
+def recover_interrupted(study, now: Optional[datetime.datetime] = None) -> int:
+    """Mark trials left running by dead local processes (or never claimed by a worker for
+    :data:`UNCLAIMED_AGE_S`, at the local time ``now``) as failed and queue their values again."""
     optuna = _optuna()
     n = 0
+    now = now or datetime.datetime.now()
     for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
         worker = t.user_attrs.get("worker")
-        if worker is None or _alive(str(worker)):
+        if worker is None:  # created, never claimed: its process died at once (or is claiming it now)
+            start = t.datetime_start
+            if start is not None and (now - start).total_seconds() < UNCLAIMED_AGE_S:
+                continue
+        elif _alive(str(worker)):
             continue
         study._storage.set_trial_user_attr(t._trial_id, "interrupted", True)
         study._storage.set_trial_state_values(t._trial_id, optuna.trial.TrialState.FAIL)
@@ -248,12 +260,19 @@ def recover_interrupted(study) -> int:
 
 
 def counted(study) -> int:
-    """Trials that use up the budget: finished, failed (not interrupted) and running."""
+    """Trials that use up the budget: finished, failed (not interrupted) and running.
+
+    A running trial counts once a worker has claimed it (its ``worker`` attribute, set right
+    after Optuna created it): a process killed between the two leaves a running trial that no
+    worker evaluates, and it must not hold a place of the budget.
+    """
     optuna = _optuna()
     S = optuna.trial.TrialState
     n = 0
     for t in study.get_trials(deepcopy=False, states=(S.COMPLETE, S.FAIL, S.RUNNING, S.PRUNED)):
         if t.state == S.FAIL and t.user_attrs.get("interrupted"):
+            continue
+        if t.state == S.RUNNING and t.user_attrs.get("worker") is None:
             continue
         n += 1
     return n

@@ -84,6 +84,19 @@ def test_outputs_and_metrics(tmp_path, calls):
     assert res.figure_errors == []
 
 
+def test_default_rating_does_not_group_by_what_is_zipped_with_the_layout(tmp_path, calls):
+    p = write_study(tmp_path)
+    p.write_text(p.read_text().replace("manoeuvre.speed_kmh: [15, 16]",
+                                       "manoeuvre.speed_kmh: [15, 16]\n  manoeuvre.initial_towing_force_N: [1000, 2000]"
+                                       "\nzip: [[layout, manoeuvre.initial_towing_force_N]]"))
+    res = run(p, tmp_path / "out")
+    assert res.exit_code == 0
+    r = pd.read_csv(tmp_path / "out" / "ratings.csv")
+    # grouped by speed only: each group holds both layouts, the O-O-O rated against O-L-O
+    assert len(r) == 4 and set(r.loc[r.case_id.str.startswith("O-L-O"), "rating_pct"]) == {100.0}
+    assert r.loc[r.case_id.str.startswith("O-O-O"), "rating_pct"].notna().all()
+
+
 def test_cache_hits_and_force(tmp_path, calls):
     p = write_study(tmp_path)
     run(p, tmp_path / "out")

@@ -230,9 +230,13 @@ def normalise_ratings(spec: StudySpec, cases: Sequence[PreparedCase]) -> list[di
         if REFERENCE_LAYOUT in [str(v) for v in layouts] and len(mtypes) == 1:
             metric = HEADLINE_METRIC.get(next(iter(mtypes)))
             if metric:
+                # keys zipped with the layout vary with it: grouping by them would put every
+                # layout in a group of its own
+                with_layout = {k for g in spec.zip if "layout" in g for k in g}
                 entries = [{"metric": metric, "reference": {"layout": REFERENCE_LAYOUT},
                             "group_by": [k for k in spec.matrix
-                                         if k != "layout" and len(spec.matrix[k]) > 1]}]
+                                         if k != "layout" and k not in with_layout
+                                         and len(spec.matrix[k]) > 1]}]
     out = []
     for i, e in enumerate(entries):
         e = dict(e)

@@ -90,3 +90,27 @@ def test_list_metrics_json_and_text():
 def test_readme_points_to_the_metric_list():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     assert "awdcli list metrics" in readme
+
+
+def test_a_metric_of_two_groups_comes_from_the_manoeuvres_own_group():
+    """``peak_lateral_acceleration_mps2`` is computed by the step-steer group (signed, from its
+    step response) and by the lane-change group (largest magnitude): a lane change rated on it
+    must get the lane change's value, not a step response of a double triangle."""
+    from awdcli.metrics.registry import compute_metrics, parse_request
+
+    t = np.linspace(0.0, 18.0, 1801)
+    steer = np.where(t < 4, 0.0, np.sin(2 * np.pi * (t - 4) / 4.0)) * (t < 8)
+    ay = -1.2 * np.sin(2 * np.pi * (np.clip(t, 4.2, None) - 4.2) / 4.0) * ((t > 4.2) & (t < 8.2))
+    ay[t > 10] = -0.2  # a small offset at the end: a step response would read it as the steady state
+    ch = pd.DataFrame({"time_s": t, "steer_deg": steer, "yaw_rate_radps": 0.05 * steer, "ay_mps2": ay,
+                       "speed_kmh": 60.0 + 0 * t})
+    ctx = MetricContext(wheelbase_m=2.8, mass_kg=2950.0, drag_factor_N_per_mps2=1.0)
+    for entries in (["lane_change", "peak_lateral_acceleration_mps2"], ["peak_lateral_acceleration_mps2"],
+                    ["max_lateral_offset_m", "peak_lateral_acceleration_mps2"]):
+        req = parse_request(entries, "lane_change")
+        assert req.group_for("peak_lateral_acceleration_mps2") == "lane_change"
+        values, _ = compute_metrics(ch, ctx, req)
+        assert values["peak_lateral_acceleration_mps2"] > 1.0, entries
+    # a step steer keeps its own
+    assert parse_request(["peak_lateral_acceleration_mps2"], "step_steer").group_for(
+        "peak_lateral_acceleration_mps2") == "step_steer"

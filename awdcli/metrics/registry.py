@@ -246,15 +246,28 @@ DEFAULT_GROUPS: dict[str, tuple[str, ...]] = {
 
 @dataclass(frozen=True)
 class MetricRequest:
-    """What to compute for one case: groups (all their metrics) and single metrics."""
+    """What to compute for one case: groups (all their metrics) and single metrics.
+
+    A single metric that several groups compute (``peak_lateral_acceleration_mps2`` of a step
+    steer and of a lane change) comes from a requested group that computes it, else from the
+    manoeuvre's default group that does, else from the first group that does.
+    """
 
     groups: tuple[str, ...]
     singles: tuple[str, ...]
+    manoeuvre_type: str = ""
+
+    def group_for(self, metric: str) -> str:
+        """The group that computes the single ``metric`` for this request."""
+        for g in (*self.groups, *DEFAULT_GROUPS.get(self.manoeuvre_type, ())):
+            if GROUPS[g].provides(metric):
+                return g
+        return group_of(metric)
 
     def needed_groups(self) -> list[str]:
         names = list(self.groups)
         for m in self.singles:
-            g = group_of(m)
+            g = self.group_for(m)
             if g not in names:
                 names.append(g)
         return names
@@ -304,7 +317,7 @@ def parse_request(entries: Iterable[str] | None, manoeuvre_type: str) -> MetricR
             group_of(e)
             if e not in singles:
                 singles.append(e)
-    return MetricRequest(tuple(groups), tuple(singles))
+    return MetricRequest(tuple(groups), tuple(singles), str(manoeuvre_type))
 
 
 def _speeds_from(singles: Iterable[str]) -> list[float]:
@@ -357,7 +370,7 @@ def compute_metrics(ch: pd.DataFrame, ctx: MetricContext, request: MetricRequest
         if name in request.groups:
             values.update(res)
         else:
-            values.update({k: v for k, v in res.items() if k in request.singles})
+            values.update({k: v for k, v in res.items() if k in request.singles and request.group_for(k) == name})
     for m in request.singles:
         values.setdefault(m, float("nan"))
     return {k: float(v) if v is not None else float("nan") for k, v in values.items()}, notes

@@ -51,6 +51,7 @@ class StudyRun:
 
 def _request_key(case: PreparedCase) -> dict:
     return {"groups": list(case.request.groups), "singles": list(case.request.singles),
+            "computed_by": [case.request.group_for(m) for m in case.request.singles],
             "context": canonical(case.context.__dict__)}
 
 

@@ -197,9 +197,9 @@ def _with_rated_metrics(request: MetricRequest, spec: StudySpec, file: str) -> M
             g = group_of(m)
         except ValueError as exc:
             raise InputError(str(exc), file, f"ratings[{i}].metric") from None
-        if g not in request.groups and m not in singles:
+        if request.group_for(m) not in request.groups and m not in singles:
             singles.append(m)
-    return MetricRequest(request.groups, tuple(singles))
+    return MetricRequest(request.groups, tuple(singles), request.manoeuvre_type)
 
 
 def _safe_name(name: str) -> str:

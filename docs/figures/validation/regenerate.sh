@@ -97,6 +97,8 @@ study studies/thesis/vc_fluid_handling.yaml
 study studies/thesis/lsd_fluid_tuning.yaml
 study studies/thesis/lsd_fluid_handling.yaml
 study studies/thesis/locking_combinations.yaml
+study studies/thesis/tight_turn.yaml
+study studies/thesis/gradeability.yaml
 
 # ---- figures under stable names ----------------------------------------------------------
 fig baseline_acceleration/figures/time_history.png            fig4_11_baseline_acceleration.png
@@ -143,6 +145,9 @@ fig lsd_fluid_tuning/figures/drawbar_pull_slip__clay.png      fig6_24_lsd_fluids
 fig lsd_fluid_tuning/figures/rating_max_drawbar_pull_N.png    fig6_25_lsd_fluids_rating.png
 fig locking_combinations/figures/handling_diagram.png         fig6_26_locking_combinations.png
 fig lsd_fluid_handling/figures/handling_diagram.png           fig6_27_lsd_fluids_handling.png
+fig tight_turn/figures/time_history__clay.png                 fig6_x_tight_turn_clay.png
+fig tight_turn/figures/time_history__loam.png                 fig6_x_tight_turn_loam.png
+fig gradeability/figures/rating_max_grade_pct.png             gradeability_rating.png
 
 if [[ ${#FAILED[@]} -gt 0 ]]; then
     echo "warning: studies with failed cases: ${FAILED[*]} (see their summary.csv)" >&2

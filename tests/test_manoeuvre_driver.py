@@ -168,6 +168,38 @@ def test_drawbar_plan_ramps_the_towing_force(vehicle):
     assert w / RPM == pytest.approx(15 / 3.6 / 0.379 * 3.321 * 3.320 * 3.54 * 60 / (2 * math.pi), rel=1e-6)
 
 
+@pytest.mark.parametrize("capacity_N", [1000.0, 2000.0, 3700.0, 5000.0, 15000.0])
+def test_load_stops_growing_inside_the_quasi_steady_tolerance(vehicle, capacity_N):
+    # Where the load controller lets the capacity grow no more, the vehicle's inertia force
+    # must still be inside the 2 % tolerance of a quasi-steady drawbar-pull sample, for every
+    # capacity from 1 kN (a FWD pulls 3.7 kN on loam): otherwise the test sweeps the slip
+    # too fast for any sample to count.
+    from awdcli.metrics.traction import QUASI_STEADY_TOLERANCE
+
+    (s,) = _plan(vehicle, type="drawbar_pull")
+    p = s.driver
+    xd, dd = D.initial_driver_state(p, 1, 4.0, 0.0, launch=False)
+    xd[D.XD_LOAD] = capacity_N
+    t = p.load_t0_s + 1.0
+
+    def growth(inertia_N):
+        decel = inertia_N / p.load_mass_kg
+        return D.load_growth(t, xd, dd, 4.0 - decel * D.LOAD_FILTER_S, p)
+
+    lo, hi = 0.0, 10.0 * QUASI_STEADY_TOLERANCE * capacity_N  # bisect the inertia force of no growth
+    assert growth(lo) > 0.0 and growth(hi) == 0.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if growth(mid) > 0.0 else (lo, mid)
+    assert hi < QUASI_STEADY_TOLERANCE * capacity_N
+
+
+def test_drawbar_default_duration_allows_a_slow_sweep(vehicle):
+    # FWD on loam: the slip sweeps 0.1 -> 0.95 at m |a| = 1 % C + floor, about 300 s
+    (s,) = _plan(vehicle, type="drawbar_pull")
+    assert s.duration_s >= 400.0
+
+
 def test_steady_state_plan_one_stage_per_speed(vehicle):
     stages = _plan(vehicle, type="steady_state", speeds_kmh=[20, 50], steer_deg=1.5)
     assert [round(s.initial_speed_mps * 3.6, 6) for s in stages] == [20, 50]

@@ -117,8 +117,12 @@ UPSHIFT_TOL_RADPS = 1e-6
 #: Time constant of the load controller's speed filter [s].
 LOAD_FILTER_S = 0.25
 #: Inertia force [N] the load controller tolerates at zero capacity (so that the small speed
-#: transients of the settle phase do not stop the load from growing).
-LOAD_INERTIA_FLOOR_N = 50.0
+#: transients of the settle phase do not stop the load from growing).  It is small against
+#: the quasi-steady tolerance of the drawbar pull (2 %, ``metrics.traction``): the limit
+#: ``k C + F_0`` stays below 2 % of the capacity for every capacity above
+#: ``F_0 / (0.02 - k)`` = 1 kN with ``k`` = 1 %.  (A floor of 50 N moved that bound to 5 kN:
+#: a vehicle that pulls less, FWD on loam with 3.7 kN, never had a quasi-steady sample.)
+LOAD_INERTIA_FLOOR_N = 10.0
 
 #: Start time of "no ramp running" [s].
 NO_RAMP_T0 = -1.0e9

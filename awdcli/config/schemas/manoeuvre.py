@@ -101,7 +101,9 @@ class DrawbarPull(_SpeedHeld):
 
     type: Literal["drawbar_pull"] = "drawbar_pull"
     duration_s: Positive = Field(
-        240.0, description="longest simulated time before the hold [s]; the test normally ends at full slip"
+        480.0, description="longest simulated time before the hold [s]; the test normally ends at full slip "
+        "(a vehicle with a flat pull-slip curve and a low pull, FWD on loam, needs about 300 s to sweep to "
+        "full slip quasi-steadily)"
     )
     speed_kmh: Positive = 15.0
     gear: Gear = 1

@@ -8,6 +8,7 @@ import time
 import numba
 import numpy as np
 import pandas as pd
+import pytest
 
 from awdcli.sim.compile_watch import CompileWatch
 from awdcli.study import runner as runner_mod
@@ -291,9 +292,9 @@ def test_a_single_kind_compiles_its_parts_in_a_helper_process(tmp_path, monkeypa
     cases = [{"soil": "clay", "dir": str(tmp_path)}] * 3
     assert warm_up_all(parted_runner, cases, processes=2, say=said.append) == 1
     pids = {p.name: p.read_text() for p in tmp_path.glob("*.pid")}
-    helper = {pids["clay.modes.pid"], pids["clay.extra.pid"]}
-    assert pids["clay.pid"] == str(os.getpid()) and len(helper) == 1 and str(os.getpid()) not in helper
-    assert said and "2 part(s) of the first kind's" in said[0]
+    # the first part here, the other in the helper
+    assert pids["clay.pid"] == pids["clay.modes.pid"] == str(os.getpid()) != pids["clay.extra.pid"]
+    assert said and "1 part(s) of the first kind's" in said[0]
     # with a second kind, the one helper takes the kind, not the parts
     monkeypatch.setattr(runner_mod, "_WARM", set())
     for p in tmp_path.glob("*.pid"):
@@ -316,13 +317,22 @@ def test_the_mode_kernel_part_has_the_signature_the_simulation_calls():
     from awdcli.manoeuvres.simulate import run_case, warm_up
     from awdcli.sim import modes as M
 
+    from awdcli.sim.fixed_step import sample
+    from awdcli.sim.model import rhs_eval
+    from awdcli.sim.precompile import PARTS
+
+    assert PARTS == ("rhs", "modes")
     for solver in ({"method": "rk4"}, {"method": "LSODA"}):
         case = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-VC-O",
                           "manoeuvre": {"type": "acceleration", "duration_s": 1.0}, "solver": solver})
-        run_case.warm_up_part(case, "modes")
-        before = list(M.update_modes.signatures)
+        for part in PARTS:
+            run_case.warm_up_part(case, part)
+        kernels = (M.update_modes, rhs_eval, sample)
+        before = [list(k.signatures) for k in kernels]
         warm_up(case)
-        assert list(M.update_modes.signatures) == before
+        assert [list(k.signatures) for k in kernels] == before
+    with pytest.raises(ValueError, match="unknown kernel part"):
+        run_case.warm_up_part(case, "nosuch")
 
 
 def test_warm_up_of_a_bad_runner_leaves_the_failure_to_the_case():
@@ -332,3 +342,18 @@ def test_warm_up_of_a_bad_runner_leaves_the_failure_to_the_case():
     oc = execute_case(CaseTask("c", "h", {}, "nosuch.module:f", MetricRequest((), ()),
                                MetricContext(wheelbase_m=2.8, mass_kg=2000.0, drag_factor_N_per_mps2=1.0)))
     assert oc.status.startswith("failed: ") and "nosuch" in oc.status
+
+
+def test_kernels_compile_at_the_package_optimisation_level_unless_numba_opt_is_set():
+    import os
+    import subprocess
+
+    import awdcli
+
+    code = "import awdcli, numba.core.config as c; print(int(c.OPT))"
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_OPT"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == awdcli.NUMBA_OPT_DEFAULT
+    out = subprocess.run([sys.executable, "-c", code], env=dict(env, NUMBA_OPT="3"), capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.strip() == "3"

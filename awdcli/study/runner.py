@@ -199,7 +199,9 @@ def warm_up_all(runner: Runner, cases: list, processes: int = 1,
     (up to ``processes - 1``) compile at the same time and leave their kernels in the cache for
     this process to load: the next kinds, one per helper, or, while a helper would have no kind
     of its own, the parts of the first kind's kernels that compile on their own
-    (:func:`warm_up_parts`). ``say`` is told so. Returns the number of kinds.
+    (:func:`warm_up_parts`: this process compiles the first part, the helpers the others, and
+    it waits for them before it warms up the kind). ``say`` is told so. Returns the number of
+    kinds.
     """
     from awdcli.sim.compile_watch import CompileWatch
 
@@ -217,7 +219,7 @@ def warm_up_all(runner: Runner, cases: list, processes: int = 1,
         n_help = processes - 1
         tasks = [[(case, None)] for case in rest[:n_help]]
         free = n_help - len(tasks)
-        parts = [(first, part) for part in warm_up_parts(runner)] if free else []
+        parts = [(first, part) for part in warm_up_parts(runner)[1:]] if free else []
         tasks += [parts[j::free] for j in range(min(free, len(parts)))]
         if not tasks:
             return
@@ -235,7 +237,13 @@ def warm_up_all(runner: Runner, cases: list, processes: int = 1,
                 what.append(f"{len(parts)} part(s) of the first kind's")
             say(f"compiling the numerical kernels of {' and '.join(what)} in parallel ...")
 
+    own = warm_up_parts(runner)[:1] if processes - 1 > len(rest) else ()
     with CompileWatch(start_helpers):
+        for part in own:  # this process's part, while the helpers compile theirs
+            warm_up_part(runner, first, part)
+        if own:
+            for proc in helpers:
+                proc.join()
         warm_up(runner, first)
     for proc in helpers:
         proc.join()

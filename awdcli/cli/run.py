@@ -18,7 +18,7 @@ HELP = (
     "cluster (--executor dask --scheduler ADDRESS). Results are cached in OUT by the "
     "content hash of each case's resolved inputs: running again only computes changed or "
     "missing cases (--force recomputes all); an interrupted run resumes where it stopped. "
-    "The first run of an installation compiles the numerical kernels once (about a minute, "
+    "The first run of an installation compiles the numerical kernels once (about 1.5 minutes on 2 cores, "
     "shown on stderr); progress shows each running case in simulated seconds.\n\n"
     "Writes into OUT (default runs/<study name>): OUT/summary.csv and .parquet, OUT/ratings.csv, "
     "OUT/cases/<id>/timeseries.parquet, OUT/figures/ and OUT/study.resolved.yaml. A study "

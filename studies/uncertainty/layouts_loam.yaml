@@ -4,18 +4,20 @@ description: >
   The seven drivetrain layouts of thesis 6.3.1 (fig. 6.12, 6.13) in the drawbar pull test on
   wet loam (appendix A.3), with the loam's sinkage modulus kphi, cohesion c and friction angle
   phi scattered as bevameter and shear-box fits scatter (spreads in docs/uncertainty.md).
-  Saltelli design (base count 8, 40 cases per layout, 280 in all): percentiles of every metric,
+  Saltelli design (base count 4, 20 cases per layout, 140 in all): percentiles of every metric,
   the probability of go (maximum drawbar pull above 0.3 times the vehicle's weight), the
   probability that each layout beats the locked centre differential O-L-O, Sobol' indices
-  and mobility maps over c and phi.  The towing force grows at 1000 N/s from 20-35 % of
-  each layout's nominal maximum pull, below the peak of its tractive efficiency (the thesis
-  test starts at 0 N and grows at 500 N/s): about half the simulated time, the maximum
-  drawbar pull within 0.5 % of the thesis ramp except O-VC-O (+6 %, docs/uncertainty.md).
+  and mobility maps over c and phi.  The load vehicle's capacity starts at 20-45 % of each
+  layout's nominal maximum pull, below the peak of its tractive efficiency, and stops
+  growing while the vehicle's inertia force exceeds 1.5 % of it (the thesis studies: 1 %):
+  about 20 % less simulated time, the maximum drawbar pull within 0.03 % of the 1 % test for
+  the four-wheel-drive layouts with a locking or locked centre and 2 % lower for O-O-O
+  (docs/uncertainty.md).
 base:
   vehicle: defender110
   soil: loam
   layout: O-L-O
-  manoeuvre: {type: drawbar_pull, towing_force_rate_N_per_s: 1000, settle_time_s: 1.0}
+  manoeuvre: {type: drawbar_pull, towing_force_rate_N_per_s: 1000, settle_time_s: 1.0, inertia_limit: 0.015}
   overrides:
     vehicle.tyre.inflation_pressure_front_bar: 1.0
     vehicle.tyre.inflation_pressure_rear_bar: 1.0
@@ -28,7 +30,7 @@ ratings:
   - {metric: max_drawbar_pull_N, reference: {layout: O-L-O}}
 sample:
   design: saltelli
-  n: 8
+  n: 4
   seed: 16
   parameters:
     # Bekker frictional modulus: lognormal, coefficient of variation 10 % (bevameter fits)

@@ -240,3 +240,20 @@ def test_shipped_uncertainty_study_validates_and_prepares():
     assert len(prepared.cases) == 7 * plan.rows
     assert {c.resolved.soil.name for c in prepared.cases} == {"loam"}
     assert plan.robustness[0]["reference"] == {"layout": "O-L-O"}
+
+
+def test_the_road_grade_of_a_manoeuvre_can_be_sampled_for_a_map_of_soil_strength_against_grade(tmp_path, calls):
+    p = tmp_path / "study.yaml"
+    p.write_text(STUDY.format(design="lhs", n=12, layouts="[O-L-O]").replace(
+        "    soil.friction_angle_deg: {dist: normal, mean: 25, std: 1.5}\n",
+        "    soil.friction_angle_deg: {dist: normal, mean: 25, std: 1.5}\n"
+        "    manoeuvre.road.grade_pct: {dist: uniform, low: 0.0, high: 40.0}\n")
+        + "  figures:\n    - {type: mobility_map, x: soil.cohesion_N_per_cm2, y: manoeuvre.road.grade_pct, z: go}\n")
+    out = tmp_path / "out"
+    prepared, plan, res, rep = run(p, out, figures=True)
+    assert res.exit_code == 0 and "manoeuvre.road.grade_pct" in plan.names
+    samples = pd.read_csv(out / "samples.csv").set_index("case_id")
+    grades = [c.resolved.manoeuvre.road.grade_pct for c in prepared.cases]
+    np.testing.assert_allclose(grades, samples.loc[[c.case_id for c in prepared.cases], "manoeuvre.road.grade_pct"])
+    assert 0.0 <= min(grades) < 10.0 and 30.0 < max(grades) <= 40.0
+    assert [f.name for f in rep.figures] == ["mobility_map.png"] and rep.errors == []

@@ -183,6 +183,16 @@ REDUCED: dict[str, dict] = {
         "matrix": {"layout": ["L-L-L"]},
         "manoeuvre": FAST_RAMP,
     },
+    "tight_turn": {
+        "study": "studies/thesis/tight_turn.yaml",
+        "matrix": {"soil": ["clay"], "layout": ["O-L-O"]},
+        "manoeuvre": {"steer_rate_deg_per_s": 3.0, "final_steer_deg": 16.0, "duration_s": 8.0},
+    },
+    "gradeability": {
+        "study": "studies/thesis/gradeability.yaml",
+        "matrix": {"soil": ["clay"], "layout": ["RWD"]},
+        "manoeuvre": {"first_grade_pct": 20.0, "max_grade_pct": 35.0},
+    },
 }
 
 # name -> awdcli rig options (the page's rig commands, ramp 0 -> 100 rpm in 10 s)

@@ -5,14 +5,17 @@ the full model for each layout family, once with the compiled fixed-step RK4 (1 
 with solve_ivp, and prints simulated time / wall time.  The first run of each layout also
 compiles (numba caches the result), so every case is run once untimed first.
 
-Measured (best of 3, shared 2-core development machine, 30 s on clay): rk4 12.3-14.2x for
-the open, locked, static-split, FWD and RWD families, 11.5-12.0x for the visco-lock families
-(O-VC-O, O-SS-O, O-SC-O), with the low-speed sub-steps of the launch bounded by the slip
-stiffness of a free-rolling wheel (single runs on the shared machine vary by up to 20 %);
-LSODA 9-10x, RWD 5.7x, visco-lock families 1.4-1.6x (there
-LSODA takes about 10 000 right-hand sides per simulated second, each about 70 us called from
-Python, in segments of at most 5 ms for the units' hump-mode check).  In the rk4 loop the
-tyres' equilibrium is warm-started from each wheel's previous solution
+Measured on the current model (single runs, quiet 2-core development machine, 30 s on clay,
+kernels at LLVM level 1): rk4 9.6-10.4x for the open, locked, static-split, FWD and RWD
+families (about 20 us per right-hand side, 4 per 1 ms step plus the low-speed sub-steps of
+the launch), 6.0x O-VC-O, 7.5x O-SS-O, 7.2x O-SC-O (the same number of right-hand sides; each
+visco-lock unit adds 8-14 us to one, for its rheology, bulk pressure, plate drift and edge
+contact of eq. 5.58). Before the axle torque reactions, the energy audit and the hump physics
+of eq. 5.58 alone the same runs gave 12.3-14.2x and 11.5-12.0x (best of 3, a shared machine).
+LSODA 9-10x, RWD 5.7x, visco-lock families 1.4-1.6x (earlier model; there LSODA takes about
+10 000 right-hand sides per simulated second, each about 70 us called from Python, in
+segments of at most 5 ms for the units' hump-mode check).  In the rk4 loop the tyres'
+equilibrium is warm-started from each wheel's previous solution
 (:func:`awdcli.terra.contact.warm_start`), about 1.5 soil-force evaluations per wheel instead
 of 7.
 

@@ -203,6 +203,31 @@ def test_dask_and_local_executors_identical(tmp_path, calls, monkeypatch):
     assert res.exit_code == 1  # the 13 km/h cases fail on both
 
 
+def test_ctrl_c_while_an_outcome_is_stored_stops_the_running_cases_at_once(tmp_path, calls, monkeypatch):
+    """A Ctrl-C that arrives between two outcomes (the study storing one) must not wait for
+    the cases still running in the workers (here one sleeping 60 s)."""
+    import multiprocessing
+
+    from awdcli.study import engine
+
+    monkeypatch.setenv("AWDCLI_TEST_SLEEP", "60")
+
+    def interrupted(self, *args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(engine.StudyProgress, "case_done", interrupted)
+    p = write_study(tmp_path, speeds="[15, 17]")
+    st = prepare_study_file(p, runner=RUNNER)
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        run_study(st, tmp_path / "out", ProcessExecutor(2), progress=False, figures=False)
+    assert time.monotonic() - t0 < 30
+    deadline = time.monotonic() + 10
+    while multiprocessing.active_children() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert multiprocessing.active_children() == []
+
+
 def test_ctrl_c_exits_130_and_resumes(tmp_path, calls):
     p = write_study(tmp_path, speeds="[15, 17]")
     out = tmp_path / "out"

@@ -192,13 +192,24 @@ def _run_locked(study: PreparedStudy, run: RunDir, executor, force: bool, progre
     prog = StudyProgress(len(todo), getattr(executor, "slots", 1), cached=n_cached, enabled=progress,
                          progress_files=files)
     fmt = study.spec.output_format
+    runs = executor.run(todo)
     try:
-        for oc in executor.run(todo):
+        for oc in runs:
             case = by_id[oc.case_id]
             run.write_outcome(oc, fmt, {"metric_request": _request_key(case), "varied": canonical(case.varied)})
             oc.channels = None  # stored; free the memory
             outcomes[oc.case_id] = oc
             prog.case_done(oc.case_id, oc.status, oc.wall_time_s)
+    except KeyboardInterrupt:
+        # Ctrl-C while an outcome was being stored: hand it to the executor, which stops its
+        # workers at once (closing the generator later would wait for the running cases)
+        throw = getattr(runs, "throw", None)
+        if throw is not None:
+            try:
+                throw(KeyboardInterrupt)
+            except (KeyboardInterrupt, StopIteration):
+                pass
+        raise
     finally:
         prog.close()
         if progress_dir is not None:

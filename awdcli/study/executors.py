@@ -36,12 +36,16 @@ def _lost(task: CaseTask, why: str) -> CaseOutcome:
 
 
 def _parent_watch(parent_pid: int, poll_s: float = 1.0) -> None:
-    """Initializer of every worker process: end the worker when ``parent_pid`` ends.
+    """Initializer of every worker process: end the worker when ``parent_pid`` ends, and
+    leave Ctrl-C to the parent.
 
     On Linux the kernel delivers SIGKILL to the worker the moment its parent dies
     (``PR_SET_PDEATHSIG``; this works while compiled code holds the interpreter lock);
-    elsewhere, and as a second line, a daemon thread polls the parent's PID.
+    elsewhere, and as a second line, a daemon thread polls the parent's PID. A terminal's
+    Ctrl-C reaches the whole process group: the worker ignores it (an interrupt between two
+    tasks would kill it and break the pool), and the parent stops the workers itself.
     """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     if sys.platform.startswith("linux"):
         try:
             import ctypes

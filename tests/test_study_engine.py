@@ -228,6 +228,12 @@ def test_ctrl_c_while_an_outcome_is_stored_stops_the_running_cases_at_once(tmp_p
     assert multiprocessing.active_children() == []
 
 
+def _terminal_sigint() -> None:
+    """Start the child with Ctrl-C handled as from a terminal: an ignored SIGINT is inherited
+    (a test runner's worker process may ignore it), and Python keeps it ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_exits_130_and_resumes(tmp_path, calls):
     p = write_study(tmp_path, speeds="[15, 17]")
     out = tmp_path / "out"
@@ -235,7 +241,8 @@ def test_ctrl_c_exits_130_and_resumes(tmp_path, calls):
                AWDCLI_TEST_SLEEP="60")
     proc = subprocess.Popen([sys.executable, "-m", "awdcli", "run", str(p), "--out", str(out), "-j", "2",
                              "--runner", RUNNER, "--no-figures"], env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=_terminal_sigint)
     deadline = time.time() + 90
     while time.time() < deadline and len(list((out / "cases").glob("*/result.json"))) < 2:
         time.sleep(0.1)

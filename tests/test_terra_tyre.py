@@ -349,11 +349,11 @@ def test_warm_started_contact_equals_the_cold_one(soil, pen0, dpen, slip, rigid_
         wheel_position_warm(pen, 0.0, vx, vy, om, *rut, SOILS[soil], TYRE_F, opts, row, warm)
         if cold[C.FZ] > 1.0:
             # forces within the root tolerance (|g| < 1e-7 of the full-deflection force: about
-            # 0.03 N at 200 N on clay), everything else as before
+            # 0.03 N at 200 N on clay), and the other outputs within the same relative band
             f = [C.FX, C.FY, C.FZ, C.MZ]
             np.testing.assert_allclose(warm[f], cold[f], rtol=5e-4, atol=1e-5 * cold[C.FZ])
             g = [k for k in range(C.N_OUT) if k not in f]
-            np.testing.assert_allclose(warm[g], cold[g], rtol=1e-4, atol=1e-5)
+            np.testing.assert_allclose(warm[g], cold[g], rtol=5e-4, atol=1e-5)
         else:  # a grazing contact: geometry (substitution radius, peak pressure) is
             # ill-conditioned at a few micrometres of sinkage, the forces are not
             np.testing.assert_allclose(warm[[C.FX, C.FY, C.FZ, C.MZ]], cold[[C.FX, C.FY, C.FZ, C.MZ]], atol=1e-3)

@@ -211,17 +211,18 @@ def warm_up_all(runner: Runner, cases: list, processes: int = 1,
     first, *rest = list(kinds.values()) or [None]
     if first is None:
         return 0
+    # the helpers' work, planned once: the next kinds, one per helper, then the first kind's
+    # own parts on the helpers left free (this process compiles the first part)
+    n_help = max(processes - 1, 0)
+    kind_tasks = [[(case, None)] for case in rest[:n_help]]
+    free = n_help - len(kind_tasks)
+    parts = warm_up_parts(runner) if free else ()
+    own, theirs = parts[:1], [(first, part) for part in parts[1:]]
+    tasks = kind_tasks + [theirs[j::free] for j in range(min(free, len(theirs)))]
     helpers: list = []
 
     def start_helpers(name: str, count: int) -> None:
-        if helpers or processes < 2:
-            return
-        n_help = processes - 1
-        tasks = [[(case, None)] for case in rest[:n_help]]
-        free = n_help - len(tasks)
-        parts = [(first, part) for part in warm_up_parts(runner)[1:]] if free else []
-        tasks += [parts[j::free] for j in range(min(free, len(parts)))]
-        if not tasks:
+        if helpers or not tasks:
             return
         import multiprocessing
 
@@ -231,13 +232,11 @@ def warm_up_all(runner: Runner, cases: list, processes: int = 1,
             proc.start()
             helpers.append(proc)
         if say is not None:
-            n_kinds = min(len(rest), n_help)
-            what = [f"{n_kinds} more kind(s) of case"] if n_kinds else []
-            if parts:
-                what.append(f"{len(parts)} part(s) of the first kind's")
+            what = [f"{len(kind_tasks)} more kind(s) of case"] if kind_tasks else []
+            if theirs:
+                what.append(f"{len(theirs)} part(s) of the first kind's")
             say(f"compiling the numerical kernels of {' and '.join(what)} in parallel ...")
 
-    own = warm_up_parts(runner)[:1] if processes - 1 > len(rest) else ()
     with CompileWatch(start_helpers):
         for part in own:  # this process's part, while the helpers compile theirs
             warm_up_part(runner, first, part)

@@ -194,7 +194,7 @@ def _with_rated_metrics(request: MetricRequest, spec: StudySpec, file: str) -> M
         if not m:
             continue
         try:
-            g = group_of(m)
+            group_of(m)  # an unknown metric is bad input
         except ValueError as exc:
             raise InputError(str(exc), file, f"ratings[{i}].metric") from None
         if request.group_for(m) not in request.groups and m not in singles:

@@ -63,25 +63,12 @@ class Distribution(Model):
     unit: Optional[str] = Field(None, description="unit of the numbers; default the unit in the field's name")
     relative: bool = Field(False, description="numbers are factors [-] on the case's own value of the field")
 
-    @field_validator("std")
+    @field_validator("std", "median", "cv", "sigma_ln")
     @classmethod
-    def _std(cls, v: Optional[float]) -> Optional[float]:
+    def _positive(cls, v: Optional[float], info) -> Optional[float]:
         if v is not None and not v > 0:
-            raise ValueError(f"a standard deviation must be > 0, got {v:g}")
-        return v
-
-    @field_validator("median")
-    @classmethod
-    def _median(cls, v: Optional[float]) -> Optional[float]:
-        if v is not None and not v > 0:
-            raise ValueError(f"a lognormal median must be > 0, got {v:g}")
-        return v
-
-    @field_validator("cv", "sigma_ln")
-    @classmethod
-    def _spread(cls, v: Optional[float]) -> Optional[float]:
-        if v is not None and not v > 0:
-            raise ValueError(f"must be > 0, got {v:g}")
+            what = {"std": "a standard deviation must be", "median": "a lognormal median must be"}
+            raise ValueError(f"{what.get(info.field_name, 'must be')} > 0, got {v:g}")
         return v
 
     @field_validator("unit")

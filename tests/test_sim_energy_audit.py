@@ -63,3 +63,18 @@ def test_audit_of_hand_made_channels():
     a = energy_audit(ch)
     assert a["residual_J"] == pytest.approx(2e3)
     assert a["turnover_J"] == pytest.approx(0.5 * (22e3 + 8e3 + 2e3 + 1e3 + 3e3 + 6e3))
+
+
+def test_rows_between_records_leave_out_only_the_audit():
+    # the fixed-step loop fills the energy-audit powers only in the rows it records; recording
+    # every step or every tenth step gives the same trajectory and the same recorded rows
+    rows = {}
+    for out in (0.001, 0.01):
+        case = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-VC-O",
+                          "manoeuvre": {"type": "acceleration", "duration_s": 0.6},
+                          "solver": {"method": "rk4", "step_s": 0.001, "output_step_s": out}})
+        rows[out] = run_case(case).channels.set_index("time_s")
+    fine, coarse = rows[0.001], rows[0.01]
+    assert len(coarse) == 61 and np.isfinite(coarse.to_numpy()).all()
+    common = fine.reindex(coarse.index, method="nearest", tolerance=1e-9)
+    pd.testing.assert_frame_equal(common, coarse, check_exact=True)

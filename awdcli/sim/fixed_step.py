@@ -6,7 +6,9 @@ the new time (so a clutch or gear switch takes effect within one step of its con
 The right-hand side at the start of a step doubles as the channel sample of that time and as
 the first stage of the step; it is the evaluation the mode update makes at the new time
 (:func:`awdcli.sim.modes.update_modes_into`), evaluated again only when a transition changed
-the state after it (clutch lock, visco-lock unit mode switch, stop).
+the state after it (clutch lock, visco-lock unit mode switch, stop).  Only the rows that are
+recorded carry the energy-audit powers (``DD_SKIP_AUDIT`` of :mod:`awdcli.sim.model`): the
+other stages leave them out, which the audit, integrated over the recorded rows, never reads.
 
 Clutch stick-slip: a slipping clutch's torque is the kinetic capacity with the sign of the
 slip (eq. 4.81), so it reverses where the slip crosses zero; a step across that crossing
@@ -48,7 +50,7 @@ import numba
 import numpy as np
 
 from awdcli.sim.channels import CH_CLUTCH_CMD
-from awdcli.sim.model import DD_CLUTCH_LOCKED, DD_DT_GEAR, DD_STOPPED, IX_DT, N_EV, rhs
+from awdcli.sim.model import DD_CLUTCH_LOCKED, DD_DT_GEAR, DD_SKIP_AUDIT, DD_STOPPED, IX_DT, N_EV, rhs
 from awdcli.sim.modes import FLAG_CLUTCH_LOCK, clutch_crossing, try_stick, update_modes_into
 from awdcli.terra.contact import warm_start
 
@@ -143,6 +145,7 @@ def rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, lo
     warm_start(P.topt.warm, True)
     res = _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log)
     warm_start(P.topt.warm, False)
+    dd[DD_SKIP_AUDIT] = 0.0
     return res
 
 
@@ -172,6 +175,7 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
             n_rec += 1
         if dd[DD_STOPPED] > 0.5:
             return STATUS_STOPPED, j, n_rec, n_log, -1, n_rhs
+        dd[DD_SKIP_AUDIT] = 1.0  # the stages' channel rows are never recorded
         n_sub = substeps(x, P, dt)
         h = dt / n_sub
         for sub in range(n_sub):
@@ -206,6 +210,8 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
             if not np.isfinite(x[k]):
                 return STATUS_NONFINITE, j + 1, n_rec, n_log, k, n_rhs
         t_new = t0 + (i + 1) * dt
+        # the row at t_new is the first stage of the next step, recorded every rec_every steps
+        dd[DD_SKIP_AUDIT] = 0.0 if (i + 1) % rec_every == 0 else 1.0
         flags, current = update_modes_into(t_new, x, dd, P, k1, ch, ev)
         if flags != 0 and n_log < log.shape[0]:
             log[n_log, 0] = t_new

@@ -20,7 +20,10 @@ State vector ``x`` (offsets are module constants)::
 Discrete state ``dd`` (float64): the driver's discrete states (``awdcli.sim.driver``,
 indices ``0..N_DRIVER_DISC-1``) followed by ``DD_CLUTCH_LOCKED`` (clutch stuck, 0/1),
 ``DD_DT_GEAR`` (the gear of the drivetrain mode), ``DD_PREV_SLIP`` (clutch slip speed at the
-previous step [rad/s], for the fixed-step stick detection) and ``DD_STOPPED``.
+previous step [rad/s], for the fixed-step stick detection), ``DD_STOPPED`` and
+``DD_SKIP_AUDIT`` (not a state of the model: 1 while the caller will not record the channel
+row, the intermediate stages of the fixed-step integrator, which then leaves the energy-audit
+powers out of it as NaN; 0, the default, fills them).
 
 Couplings assembled here (the physics stays in its packages):
 
@@ -106,7 +109,8 @@ DD_CLUTCH_LOCKED = N_DRIVER_DISC
 DD_DT_GEAR = N_DRIVER_DISC + 1
 DD_PREV_SLIP = N_DRIVER_DISC + 2
 DD_STOPPED = N_DRIVER_DISC + 3
-N_DD = N_DRIVER_DISC + 4
+DD_SKIP_AUDIT = N_DRIVER_DISC + 4
+N_DD = N_DRIVER_DISC + 5
 
 CONTACT_TERRA = 0
 CONTACT_FRICTIONLESS = 1
@@ -123,6 +127,21 @@ EV_STOP = 2  # stop condition: min(stop slip - mean driven slip [-], (forward sp
 N_EV = 3
 
 MULTIPASS_RAMP_M = 0.5
+
+# the right-hand side's scratch arrays, views of one block allocated per call: four per-wheel
+# vectors of 4 (omega, steer, vx, vy, Fx, Fy, Mz, Fz, Fsoil, tyre_Nm, brake_Nm, axle_Nm, zero
+# reactions), the hub positions (4, 3), the tyre rows (4, N_OUT), the driver's commands and
+# state derivatives, the chassis derivatives and auxiliaries, the towing force and moment,
+# then the drivetrain derivatives (P.n_dt)
+_W_VEC = 0
+_W_POS = _W_VEC + 13 * 4
+_W_TYRE = _W_POS + 12
+_W_CMD = _W_TYRE + 4 * T.N_OUT
+_W_DXD = _W_CMD + N_CMD
+_W_DXC = _W_DXD + N_DRIVER_STATE
+_W_AUX = _W_DXC + N_CHASSIS_STATE
+_W_TOW = _W_AUX + N_CHASSIS_AUX
+_W_DT = _W_TOW + 6
 
 
 class SimParams(NamedTuple):
@@ -191,9 +210,16 @@ def _zero_row(out):
 
 
 @numba.njit(cache=True)
-def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, axle_Nm, reaction_Nm,
+def _skip_audit_channels(ch):
+    """The energy-audit powers and the chassis energy of a row that is not recorded: NaN."""
+    for k in range(C.CH_P_CONTACT, C.CH_E_CHASSIS + 1):
+        ch[k] = np.nan
+
+
+@numba.njit(cache=True)
+def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, reaction_Nm,
                     tyre_out, fb, P, locked, chdt, ch):
-    """Fill the axle-torque, hub-height and energy-audit channels (:mod:`awdcli.sim.channels`).
+    """Fill the energy-audit channels (:mod:`awdcli.sim.channels`).
 
     Powers [W]: of the tyre forces on the chassis (hub velocities in wheel axes, the vertical
     force on the unsprung mass, the aligning moment about the road normal), delivered by the
@@ -212,8 +238,6 @@ def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, axle_Nm, 
     prr = 0.0
     prc = 0.0
     for i in range(4):
-        ch[C.CH_AXLE_TORQUE0 + i] = axle_Nm[i]
-        ch[C.CH_HUB_HEIGHT0 + i] = xc[IX_ZW + i]
         pc += Fx[i] * vx[i] + Fy[i] * vy[i] + Fz[i] * xc[IX_DZW + i] + Mz[i] * wn
         ps -= tyre_Nm[i] * omega[i]
         prr += tyre_out[i, T.RR_TOTAL] * abs(vx[i])
@@ -245,7 +269,6 @@ def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, axle_Nm, 
     ch[C.CH_P_REACTION] = prc
     ch[C.CH_P_CLUTCH] = 0.0 if locked else chdt[dtk.CH_CLUTCH_TORQUE] * chdt[dtk.CH_CLUTCH_SLIP]
     ch[C.CH_E_CHASSIS] = chassis_energy(xc, veh, P.grade, P.camber)
-    ch[C.CH_GRADE] = 100.0 * np.tan(P.grade)
 
 
 @numba.njit(cache=True)
@@ -271,8 +294,36 @@ def rhs(t, x, dd, P, dx, ch, ev):
     veh = P.veh
     xc = x[0:N_CHASSIS_STATE]
     xdt = x[IX_DT:IX_DT + P.n_dt]
+    wk = np.empty(_W_DT + P.n_dt)  # scratch (one allocation, views below)
+    omega = wk[0:4]
+    steer = wk[4:8]
+    vx = wk[8:12]
+    vy = wk[12:16]
+    Fx = wk[16:20]
+    Fy = wk[20:24]
+    Mz = wk[24:28]
+    Fz = wk[28:32]
+    Fsoil = wk[32:36]
+    tyre_Nm = wk[36:40]
+    brake_Nm = wk[40:44]
+    axle_Nm = wk[44:48]
+    zero4 = wk[48:52]
+    for i in range(4):
+        Fsoil[i] = 0.0
+        zero4[i] = 0.0
+    pos = wk[_W_POS:_W_POS + 12].reshape((4, 3))
+    tyre_out = wk[_W_TYRE:_W_TYRE + 4 * T.N_OUT].reshape((4, T.N_OUT))
+    cmd = wk[_W_CMD:_W_CMD + N_CMD]
+    dxd = wk[_W_DXD:_W_DXD + N_DRIVER_STATE]
+    dxc = wk[_W_DXC:_W_DXC + N_CHASSIS_STATE]
+    aux = wk[_W_AUX:_W_AUX + N_CHASSIS_AUX]
+    fb = wk[_W_TOW:_W_TOW + 3]
+    mb = wk[_W_TOW + 3:_W_TOW + 6]
+    for k in range(3):
+        fb[k] = 0.0
+        mb[k] = 0.0
+    dxdt = wk[_W_DT:_W_DT + P.n_dt]
     # ---- driver
-    omega = np.empty(4)
     for i in range(4):
         omega[i] = xdt[P.wheel_state[i]]
     nd = 0.0
@@ -284,20 +335,13 @@ def rhs(t, x, dd, P, dx, ch, ev):
             nd += 1.0
     if nd > 0.0:
         vw /= nd
-    cmd = np.empty(N_CMD)
-    dxd = np.empty(N_DRIVER_STATE)
     u = xc[IX_VEL]
     driver_commands(t, x[IX_DRIVER:IX_DRIVER + N_DRIVER_STATE], dd, u, vw, xdt[P.engine_state], P.drv, cmd, dxd)
     # ---- steering (eq. 4.66-4.77)
-    steer = np.empty(4)
     road_wheel_angles(cmd[CMD_STEER], veh.track_front_m, veh.wheelbase_m, veh.ackermann_proportion, steer)
     # ---- hub kinematics (eq. 4.56-4.61)
-    vx = np.empty(4)
-    vy = np.empty(4)
-    pos = np.empty((4, 3))
     chassis_hub_kinematics(xc, steer, veh, vx, vy, pos)
     # ---- tyre-soil contact per wheel, front first (their ruts feed the rear wheels)
-    tyre_out = np.empty((4, T.N_OUT))
     blend = 0.0
     if P.multipass_on:
         s = x[IX_TRAVEL] - (veh.wheelbase_m - 0.5 * MULTIPASS_RAMP_M)
@@ -329,13 +373,6 @@ def rhs(t, x, dd, P, dx, ch, ev):
                                 P.topt, P.topt.warm[i], row)
         else:
             wheel_position(pen, pen_rate, vx[i], vy[i], omega[i], rd, rp, rn, P.soil, tyre, P.topt, row)
-    Fx = np.empty(4)
-    Fy = np.empty(4)
-    Mz = np.empty(4)
-    Fz = np.empty(4)
-    Fsoil = np.zeros(4)
-    tyre_Nm = np.empty(4)
-    brake_Nm = np.empty(4)
     for i in range(4):
         Fx[i] = tyre_out[i, T.FX]
         Fy[i] = tyre_out[i, T.FY]
@@ -346,25 +383,19 @@ def rhs(t, x, dd, P, dx, ch, ev):
     # ---- drivetrain (eq. 4.28, 4.78-4.92)
     gear = int(dd[DD_DT_GEAR])
     locked = dd[DD_CLUTCH_LOCKED] > 0.5
-    dxdt = np.empty(P.n_dt)
     chdt = ch[C.N_VEHICLE_CH:]
     dtk.derivs(xdt, cmd[CMD_THROTTLE], cmd[CMD_CLUTCH], gear, locked, brake_Nm, tyre_Nm,
                P.eng, P.clu, P.net, P.dtp, P.units, P.visco, dxdt, chdt)
     # ---- axle torque reactions: the torque of the axle on wheel i (drive shaft, brake and any
     # unit on the wheel) from the wheel's spin balance J dw/dt = T_axle + T_soil (eq. 4.28)
-    axle_Nm = np.empty(4)
     for i in range(4):
         axle_Nm[i] = P.net.inertia[N_WHEEL[i]] * dxdt[P.wheel_state[i]] - tyre_Nm[i]
-    reaction_Nm = axle_Nm if P.axle_reaction else np.zeros(4)
+    reaction_Nm = axle_Nm if P.axle_reaction else zero4
     # ---- chassis (eq. 4.1-4.27, 4.29-4.55, 4.60-4.65)
-    dxc = np.empty(N_CHASSIS_STATE)
-    aux = np.empty(N_CHASSIS_AUX)
     # towing force at the hitch: horizontal, backwards along the heading, applied to the body
     # as an external force and its moment about the CG, so the whole vehicle mass that the
     # chassis equations accelerate (the axles move with the body) takes it
     tow = cmd[CMD_TOW]
-    fb = np.zeros(3)
-    mb = np.zeros(3)
     if tow != 0.0:
         R = np.empty((3, 3))
         rotation_matrix(xc[3], xc[4], xc[5], R)
@@ -437,9 +468,16 @@ def rhs(t, x, dd, P, dx, ch, ev):
         ch[b + C.CH_W_RR] = row[T.RR_TOTAL]
         ch[b + C.CH_W_CONTACT_LENGTH] = row[T.CONTACT_LENGTH]
         ch[b + C.CH_W_RUT_DEPTH] = row[T.RUT_DEPTH_OUT]
-    # ---- energy audit channels (awdcli.sim.energy)
-    _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, axle_Nm, reaction_Nm,
-                    tyre_out, fb, P, locked, chdt, ch)
+    # ---- energy audit channels (awdcli.sim.energy), for a row that may be recorded
+    for i in range(4):
+        ch[C.CH_AXLE_TORQUE0 + i] = axle_Nm[i]
+        ch[C.CH_HUB_HEIGHT0 + i] = xc[IX_ZW + i]
+    ch[C.CH_GRADE] = 100.0 * np.tan(P.grade)
+    if dd[DD_SKIP_AUDIT] > 0.5:
+        _skip_audit_channels(ch)
+    else:
+        _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, reaction_Nm,
+                        tyre_out, fb, P, locked, chdt, ch)
     # ---- event values
     we = xdt[P.engine_state]
     ev[EV_UPSHIFT] = driver_event(t, dd, we, P.drv)

@@ -121,8 +121,16 @@ def carried_body_accelerations(vel, force, moment, R, params, out):
     p, q, r = vel[3], vel[4], vel[5]
     J = params.inertia_kgm2
     ms = params.sprung_mass_kg
-    A = np.zeros((6, 6))
-    b = np.empty(6)
+    wk = np.empty(87)  # scratch (one allocation, views below)
+    A = wk[0:36].reshape((6, 6))
+    b = wk[36:42]
+    P = wk[42:51].reshape((3, 3))
+    B = wk[51:69].reshape((3, 6))
+    PB = wk[69:87].reshape((3, 6))
+    for k in range(36):
+        wk[k] = 0.0
+    for k in range(51, 69):
+        wk[k] = 0.0
     for k in range(3):
         A[k, k] = ms
         for c in range(3):
@@ -141,7 +149,6 @@ def carried_body_accelerations(vel, force, moment, R, params, out):
     b[4] = moment[1] - (r * hx - p * hz)
     b[5] = moment[2] - (p * hy - q * hx)
     n0, n1, n2 = R[2, 0], R[2, 1], R[2, 2]
-    P = np.empty((3, 3))
     P[0, 0] = 1.0 - n0 * n0
     P[0, 1] = -n0 * n1
     P[0, 2] = -n0 * n2
@@ -151,8 +158,6 @@ def carried_body_accelerations(vel, force, moment, R, params, out):
     P[2, 0] = P[0, 2]
     P[2, 1] = P[1, 2]
     P[2, 2] = 1.0 - n2 * n2
-    B = np.zeros((3, 6))
-    PB = np.empty((3, 6))
     for i in range(4):
         mu = params.unsprung_mass_kg[i]
         rx, ry, rz = params.corner_x_m[i], params.corner_y_m[i], params.corner_z_m[i]
@@ -243,20 +248,25 @@ def chassis_derivatives_loaded(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, axle
     out_dx : (20,) filled with the derivative
     out_aux : (15,) filled with the auxiliary outputs
     """
-    R = np.empty((3, 3))
+    wk = np.empty(51)  # scratch (one allocation, views below)
+    R = wk[0:9].reshape((3, 3))
+    Z = wk[9:13]
+    dZ = wk[13:17]
+    Fs = wk[17:21]
+    s = wk[21:25]
+    link = wk[25:29]
+    azw = wk[29:33]
+    F = wk[33:36]
+    M = wk[36:39]
+    dpos = wk[39:42]
+    de = wk[42:45]
+    acc = wk[45:51]
     rotation_matrix(x[3], x[4], x[5], R)
     vel = x[6:12]
     zw = x[12:16]
     dzw = x[16:20]
-    Z = np.empty(4)
-    dZ = np.empty(4)
     corner_points(x[2], R, vel, params, Z, dZ)
-    Fs = np.empty(4)
-    s = np.empty(4)
     suspension_forces(zw, dzw, Z, dZ, params, Fs, s)
-    F = np.empty(3)
-    M = np.empty(3)
-    link = np.empty(4)
     sprung_loads(R, x[5], vel[0], steer, Fx_w, Fy_w, Mz_w, Fs, s, grade, camber, params, F, M, link)
     for i in range(4):
         # reaction of the axle torque on the body about the wheel's spin axis (-sin d, cos d, 0)
@@ -265,13 +275,9 @@ def chassis_derivatives_loaded(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, axle
     for k in range(3):
         F[k] += ext_force[k]
         M[k] += ext_moment[k]
-    acc = np.empty(6)
     carried_body_accelerations(vel, F, M, R, params, acc)
-    dpos = np.empty(3)
     position_rates(R, vel, dpos)
-    de = np.empty(3)
     euler_rates(x[3], x[4], vel[3], vel[4], vel[5], de)
-    azw = np.empty(4)
     unsprung_accelerations(Fs, Fz_tyre, F_soil, link, grade, camber, params, azw)
     for k in range(3):
         out_dx[IX_POS + k] = dpos[k]

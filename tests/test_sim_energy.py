@@ -70,7 +70,7 @@ def test_energy_conserved_by_the_fixed_step_integrator(model):
     e0 = energy(m, x)
     errs = []
     for i in range(20):
-        rk4_chunk(0.0, i * 100, 1e-3, 100, x, dd, m.P, 10**9, T, CH, 10, log, 0)
+        rk4_chunk(0.0, i * 100, 1e-3, 100, x, dd, m.P, 10**9, T, CH, 10, log, 0, False)
         errs.append(energy(m, x) - e0)
     # RK4 at 1 ms: no drift beyond its truncation error over 2 s
     assert np.max(np.abs(errs)) < 1e-4 * abs(e0)

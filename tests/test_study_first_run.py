@@ -315,11 +315,13 @@ def test_the_mode_kernel_part_has_the_signature_the_simulation_calls():
     up: a different signature would be compiled a second time there."""
     from awdcli.config import load_case
     from awdcli.manoeuvres.simulate import run_case, warm_up
-    from awdcli.sim import modes as M
 
-    from awdcli.sim.fixed_step import sample
-    from awdcli.sim.model import rhs_eval
-    from awdcli.sim.precompile import PARTS
+    from awdcli.manoeuvres.plan import plan_manoeuvre
+    from awdcli.sim.build import build_model
+    from awdcli.sim.precompile import PARTS, part_kernels
+
+    def stage(case):
+        return plan_manoeuvre(case.manoeuvre, case.vehicle)[0]
 
     assert PARTS == ("rhs", "modes")
     for solver in ({"method": "rk4"}, {"method": "LSODA"}):
@@ -327,8 +329,10 @@ def test_the_mode_kernel_part_has_the_signature_the_simulation_calls():
                           "manoeuvre": {"type": "acceleration", "duration_s": 1.0}, "solver": solver})
         for part in PARTS:
             run_case.warm_up_part(case, part)
-        kernels = (M.update_modes, rhs_eval, sample)
+        kernels = [k for part in PARTS for k, _ in part_kernels(build_model(case, stage(case)), part,
+                                                                 solver["method"])]
         before = [list(k.signatures) for k in kernels]
+        assert all(before)
         warm_up(case)
         assert [list(k.signatures) for k in kernels] == before
     with pytest.raises(ValueError, match="unknown kernel part"):

@@ -95,7 +95,7 @@ def warm_up_part(case, part: str) -> None:
         As :func:`check_case` would for this case.
     """
     stages = plan_manoeuvre(case.manoeuvre, case.vehicle)
-    compile_part(build_model(case, stages[0]), part)
+    compile_part(build_model(case, stages[0]), part, str(case.solver.method))
 
 
 run_case.check = check_case  # type: ignore[attr-defined]

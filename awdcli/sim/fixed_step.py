@@ -50,7 +50,7 @@ import numba
 import numpy as np
 
 from awdcli.sim.channels import CH_CLUTCH_CMD
-from awdcli.sim.model import DD_CLUTCH_LOCKED, DD_DT_GEAR, DD_SKIP_AUDIT, DD_STOPPED, IX_DT, N_EV, rhs
+from awdcli.sim.model import DD_CLUTCH_LOCKED, DD_DT_GEAR, DD_SKIP_AUDIT, DD_STOPPED, IX_DT, N_EV, rhs, rhs_eval
 from awdcli.sim.modes import FLAG_CLUTCH_LOCK, clutch_crossing, try_stick, update_modes_into
 from awdcli.terra.contact import warm_start
 
@@ -87,7 +87,7 @@ def substeps(x, P, dt):
     return n
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _rk4_step(t, h, x, dd, P, k1, k2, k3, k4, xt, chw, evw):
     """One classic RK4 step of ``h`` from ``(t, x)`` with ``k1 = f(t, x)`` given (in place)."""
     n = x.shape[0]
@@ -106,7 +106,7 @@ def _rk4_step(t, h, x, dd, P, k1, k2, k3, k4, xt, chw, evw):
 
 
 @numba.njit(cache=True)
-def rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log):
+def rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log, start_modes):
     """Advance ``x``/``dd`` by up to ``n_steps`` RK4 steps of ``dt`` from step ``i0``.
 
     The tyres' equilibrium iterations are warm-started from each wheel's previous solution
@@ -137,20 +137,25 @@ def rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, lo
         Event log buffer.
     n_log : int
         Entries already in the log.
+    start_modes : bool
+        Apply the mode transitions of :func:`awdcli.sim.modes.update_modes` at step ``i0``
+        first, logged there (the start of a run: the initial state may contradict its gear or
+        clutch state), so that the loop is the only compiled kernel a run needs besides the
+        right-hand side.
 
     Returns
     -------
     (status, steps_done, n_rec, n_log, bad_index, n_rhs)
     """
     warm_start(P.topt.warm, True)
-    res = _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log)
+    res = _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log, start_modes)
     warm_start(P.topt.warm, False)
     dd[DD_SKIP_AUDIT] = 0.0
     return res
 
 
-@numba.njit(cache=True)
-def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log):
+@numba.njit(cache=True, inline="always")
+def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log, start_modes):
     """:func:`rk4_chunk` without switching the warm start."""
     n = x.shape[0]
     nch = CH_rec.shape[1]
@@ -163,12 +168,32 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
     chw = np.empty(nch)
     ev = np.empty(N_EV)
     evw = np.empty(N_EV)
-    t = t0 + i0 * dt
-    rhs(t, x, dd, P, k1, ch, ev)
-    n_rhs = 1
-    for j in range(n_steps):
+    n_rhs = 0
+    # each pass: the mode transitions at step i (not at the start of a chunk unless
+    # start_modes) and the right-hand side there, which is the channel row of step i and the
+    # first stage of its step; then, unless the chunk is done, the step (one place for each
+    # call of the inlined mode update and RK4 step, which the compiler would copy)
+    j = 0
+    while True:
         i = i0 + j
         t = t0 + i * dt
+        current = False
+        if j > 0 or start_modes:
+            # the row of step i is recorded every rec_every steps
+            dd[DD_SKIP_AUDIT] = 0.0 if i % rec_every == 0 else 1.0
+            flags, current = update_modes_into(t, x, dd, P, k1, ch, ev)
+            if flags != 0 and n_log < log.shape[0]:
+                log[n_log, 0] = t
+                log[n_log, 1] = flags
+                log[n_log, 2] = dd[DD_DT_GEAR]
+                log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
+                n_log += 1
+        if not current:
+            rhs(t, x, dd, P, k1, ch, ev)
+        if j == 0:
+            n_rhs += 1
+        if j == n_steps:
+            break
         if i % rec_every == 0 and n_rec < T_rec.shape[0]:
             T_rec[n_rec] = t
             CH_rec[n_rec, :] = ch
@@ -184,51 +209,34 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
                 rhs(ts, x, dd, P, k1, chw, evw)
             cmd_clutch = ch[CH_CLUTCH_CMD] if sub == 0 else chw[CH_CLUTCH_CMD]
             tau = clutch_crossing(x, dd, P, k1, h, cmd_clutch)
-            if tau >= 0.0:
-                # localised zero crossing of the clutch slip: step to it, try to stick there,
-                # then finish the step in the mode that holds
-                if tau > 0.0:
-                    _rk4_step(ts, tau, x, dd, P, k1, k2, k3, k4, xt, chw, evw)
+            # at a localised zero crossing of the clutch slip: a step to it, the stick test
+            # there, then the rest of the step in the mode that holds; else one step
+            n_seg = 1 if tau < 0.0 else 2
+            for seg in range(n_seg):
+                t_seg = ts if seg == 0 else ts + tau
+                h_seg = h if n_seg == 1 else (tau if seg == 0 else h - tau)
+                if h_seg > 0.0:
+                    _rk4_step(t_seg, h_seg, x, dd, P, k1, k2, k3, k4, xt, chw, evw)
                     n_rhs += 3
-                if try_stick(ts + tau, x, dd, P, chw.shape[0]):
-                    if n_log < log.shape[0]:
-                        log[n_log, 0] = ts + tau
-                        log[n_log, 1] = FLAG_CLUTCH_LOCK
-                        log[n_log, 2] = dd[DD_DT_GEAR]
-                        log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
-                        n_log += 1
-                rhs(ts + tau, x, dd, P, k1, chw, evw)
-                n_rhs += 1
-                if h - tau > 0.0:
-                    _rk4_step(ts + tau, h - tau, x, dd, P, k1, k2, k3, k4, xt, chw, evw)
-                    n_rhs += 3
-            else:
-                _rk4_step(ts, h, x, dd, P, k1, k2, k3, k4, xt, chw, evw)
-                n_rhs += 3
+                if n_seg == 2 and seg == 0:
+                    if try_stick(ts + tau, x, dd, P, chw.shape[0]):
+                        if n_log < log.shape[0]:
+                            log[n_log, 0] = ts + tau
+                            log[n_log, 1] = FLAG_CLUTCH_LOCK
+                            log[n_log, 2] = dd[DD_DT_GEAR]
+                            log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
+                            n_log += 1
+                    rhs(ts + tau, x, dd, P, k1, chw, evw)
+                    n_rhs += 1
         n_rhs += n_sub
         for k in range(n):
             if not np.isfinite(x[k]):
                 return STATUS_NONFINITE, j + 1, n_rec, n_log, k, n_rhs
-        t_new = t0 + (i + 1) * dt
-        # the row at t_new is the first stage of the next step, recorded every rec_every steps
-        dd[DD_SKIP_AUDIT] = 0.0 if (i + 1) % rec_every == 0 else 1.0
-        flags, current = update_modes_into(t_new, x, dd, P, k1, ch, ev)
-        if flags != 0 and n_log < log.shape[0]:
-            log[n_log, 0] = t_new
-            log[n_log, 1] = flags
-            log[n_log, 2] = dd[DD_DT_GEAR]
-            log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
-            n_log += 1
-        if not current:
-            rhs(t_new, x, dd, P, k1, ch, ev)
+        j += 1
     return STATUS_OK, n_steps, n_rec, n_log, -1, n_rhs
 
 
-@numba.njit(cache=True)
 def sample(t, x, dd, P, nch):
-    """Channel row (SI) at ``(t, x)`` with the discrete states ``dd``."""
-    dx = np.empty(x.shape[0])
-    ch = np.empty(nch)
-    ev = np.empty(N_EV)
-    rhs(t, x, dd, P, dx, ch, ev)
-    return ch
+    """Channel row (SI) at ``(t, x)`` with the discrete states ``dd`` (from
+    :func:`awdcli.sim.model.rhs_eval`, the compiled right-hand side called from Python)."""
+    return rhs_eval(t, x, dd, P, nch)[1]

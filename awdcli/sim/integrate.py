@@ -83,14 +83,12 @@ def integrate_rk4(model, x0, dd0, duration_s: float, step_s: float, output_step_
     n_log = 0
     i = 0
     n_rhs = 0
-    flags0 = int(M.update_modes(0.0, x, dd, P, model.n_ch))
-    g0, l0 = float(dd[DD_DT_GEAR]), float(dd[DD_CLUTCH_LOCKED])
     chunk = max(1, int(round(CHUNK_S / step_s)))
     status = 0
     while i < n_steps:
         k = min(chunk, n_steps - i)
         status, done, n_rec, n_log, bad, nr = rk4_chunk(0.0, i, step_s, k, x, dd, P, rec_every, T_rec, CH_rec,
-                                                    n_rec, log, n_log)
+                                                    n_rec, log, n_log, i == 0)
         i += done
         n_rhs += nr
         if status == STATUS_NONFINITE:
@@ -106,7 +104,7 @@ def integrate_rk4(model, x0, dd0, duration_s: float, step_s: float, output_step_
             T_rec[n_rec] = t_end
             CH_rec[n_rec] = sample(t_end, x, dd, P, model.n_ch)
             n_rec += 1
-    events = describe_flags(0.0, flags0, g0, l0) if flags0 else []
+    events = []
     for j in range(n_log):
         events.extend(describe_flags(log[j, 0], int(log[j, 1]), log[j, 2], log[j, 3]))
     return T_rec[:n_rec].copy(), CH_rec[:n_rec].copy(), events, t_end, n_rhs

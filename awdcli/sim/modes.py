@@ -89,7 +89,7 @@ def driver_gear(t, dd, P):
     return int(dd[DD_GEAR])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def stuck_margin(t, x, dd, P, nch):
     """Static capacity minus the torque a stuck clutch would transmit at ``(t, x)`` [N m]."""
     xs = x.copy()
@@ -125,7 +125,7 @@ def clutch_crossing(x, dd, P, dx, h, clutch_cmd):
     return -s / ds
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def try_stick(t, x, dd, P, nch):
     """Stick a slipping clutch at ``(t, x)`` if the stuck mode's margin is >= 0 (eq. 4.82-4.83).
 
@@ -171,7 +171,7 @@ def update_modes(t, x, dd, P, nch):
     return flags
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def update_modes_into(t, x, dd, P, dx, ch, ev):
     """:func:`update_modes` with caller-provided ``rhs`` buffers ``dx``, ``ch``, ``ev``.
 

@@ -78,3 +78,12 @@ def test_rows_between_records_leave_out_only_the_audit():
     assert len(coarse) == 61 and np.isfinite(coarse.to_numpy()).all()
     common = fine.reindex(coarse.index, method="nearest", tolerance=1e-9)
     pd.testing.assert_frame_equal(common, coarse, check_exact=True)
+
+
+def test_a_run_shorter_than_a_step_still_gives_its_first_row():
+    # the fixed-step loop applies the mode switches of the start itself, also for no step
+    case = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-O-O",
+                      "manoeuvre": {"type": "acceleration", "duration_s": 0.0004},
+                      "solver": {"method": "rk4", "step_s": 0.001}})
+    res = run_case(case)
+    assert len(res.channels) == 1 and np.isfinite(res.channels.to_numpy()).all()

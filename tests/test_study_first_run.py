@@ -318,6 +318,7 @@ def test_the_mode_kernel_part_has_the_signature_the_simulation_calls():
 
     from awdcli.manoeuvres.plan import plan_manoeuvre
     from awdcli.sim.build import build_model
+    from awdcli.sim.compile_watch import CompileWatch
     from awdcli.sim.precompile import PARTS, part_kernels
 
     def stage(case):
@@ -333,10 +334,40 @@ def test_the_mode_kernel_part_has_the_signature_the_simulation_calls():
                                                                  solver["method"])]
         before = [list(k.signatures) for k in kernels]
         assert all(before)
-        warm_up(case)
+        compiled = []
+        with CompileWatch(on_compile=lambda name, _n: compiled.append(name)):
+            warm_up(case)
         assert [list(k.signatures) for k in kernels] == before
+        # after the parts, a run compiles at most the fixed-step loop (and numba's own helpers)
+        ours = {n for n in compiled if n.startswith("awdcli.")}
+        assert ours <= ({"awdcli.sim.fixed_step.rk4_chunk"} if solver["method"] == "rk4" else set()), ours
     with pytest.raises(ValueError, match="unknown kernel part"):
         run_case.warm_up_part(case, "nosuch")
+
+
+def test_a_fixed_step_run_calls_no_mode_kernel_from_python(monkeypatch):
+    """numba compiles a kernel with the kernels it calls linked in: every kernel called from
+    Python that calls the right-hand side compiles it once more. A fixed-step run calls the
+    right-hand side itself (static equilibrium, channel sampler) and the loop, which applies
+    the mode switches at the start of the run itself and inlines its steps, the stick test
+    and the mode update; the variable-step integrator's mode update is not called."""
+    from awdcli.config import load_case
+    from awdcli.manoeuvres.simulate import run_case
+    from awdcli.sim import fixed_step, modes
+
+    def no(*_a, **_k):
+        raise AssertionError("the variable-step integrator's mode update was called")
+
+    monkeypatch.setattr(modes, "update_modes", no)
+    case = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-O-O",
+                      "manoeuvre": {"type": "acceleration", "duration_s": 0.2}, "solver": {"method": "rk4"}})
+    res = run_case(case)
+    assert len(res.channels) == 21
+    assert not hasattr(fixed_step.sample, "signatures")  # the sampler is rhs_eval's row
+    for name in ("_rk4_step", "_rk4_chunk"):
+        assert getattr(fixed_step, name).targetoptions.get("inline") == "always"
+    for name in ("stuck_margin", "try_stick", "update_modes_into"):
+        assert getattr(modes, name).targetoptions.get("inline") == "always"
 
 
 def test_warm_up_of_a_bad_runner_leaves_the_failure_to_the_case():

@@ -156,7 +156,8 @@ def rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, lo
 
 @numba.njit(cache=True, inline="always")
 def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log, start_modes):
-    """:func:`rk4_chunk` without switching the warm start."""
+    """:func:`rk4_chunk` without switching the warm start and without resetting
+    ``dd[DD_SKIP_AUDIT]`` on return."""
     n = x.shape[0]
     nch = CH_rec.shape[1]
     k1 = np.empty(n)
@@ -178,9 +179,9 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
         i = i0 + j
         t = t0 + i * dt
         current = False
+        # the row of step i is recorded every rec_every steps
+        dd[DD_SKIP_AUDIT] = 0.0 if i % rec_every == 0 else 1.0
         if j > 0 or start_modes:
-            # the row of step i is recorded every rec_every steps
-            dd[DD_SKIP_AUDIT] = 0.0 if i % rec_every == 0 else 1.0
             flags, current = update_modes_into(t, x, dd, P, k1, ch, ev)
             if flags != 0 and n_log < log.shape[0]:
                 log[n_log, 0] = t
@@ -192,7 +193,7 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
             rhs(t, x, dd, P, k1, ch, ev)
         if j == 0:
             n_rhs += 1
-        if j == n_steps:
+        if j >= n_steps:
             break
         if i % rec_every == 0 and n_rec < T_rec.shape[0]:
             T_rec[n_rec] = t
@@ -211,7 +212,7 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
             tau = clutch_crossing(x, dd, P, k1, h, cmd_clutch)
             # at a localised zero crossing of the clutch slip: a step to it, the stick test
             # there, then the rest of the step in the mode that holds; else one step
-            n_seg = 1 if tau < 0.0 else 2
+            n_seg = 2 if tau >= 0.0 else 1  # (a NaN crossing time takes the plain step)
             for seg in range(n_seg):
                 t_seg = ts if seg == 0 else ts + tau
                 h_seg = h if n_seg == 1 else (tau if seg == 0 else h - tau)

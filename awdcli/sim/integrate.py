@@ -85,7 +85,7 @@ def integrate_rk4(model, x0, dd0, duration_s: float, step_s: float, output_step_
     n_rhs = 0
     chunk = max(1, int(round(CHUNK_S / step_s)))
     status = 0
-    while i < n_steps:
+    while True:  # once at least: a run of no step still starts with its mode switches
         k = min(chunk, n_steps - i)
         status, done, n_rec, n_log, bad, nr = rk4_chunk(0.0, i, step_s, k, x, dd, P, rec_every, T_rec, CH_rec,
                                                     n_rec, log, n_log, i == 0)
@@ -96,7 +96,7 @@ def integrate_rk4(model, x0, dd0, duration_s: float, step_s: float, output_step_
             raise SimulationError("state became non-finite (fixed-step RK4)", i * step_s, name)
         if progress is not None:
             progress(i * step_s, duration_s)
-        if status == STATUS_STOPPED:
+        if status == STATUS_STOPPED or i >= n_steps:
             break
     t_end = i * step_s
     if status != STATUS_STOPPED and (n_rec == 0 or T_rec[n_rec - 1] < t_end - 1e-12) and n_rec < n_rec_max:

@@ -128,8 +128,8 @@ N_EV = 3
 
 MULTIPASS_RAMP_M = 0.5
 
-# the right-hand side's scratch arrays, views of one block allocated per call: four per-wheel
-# vectors of 4 (omega, steer, vx, vy, Fx, Fy, Mz, Fz, Fsoil, tyre_Nm, brake_Nm, axle_Nm, zero
+# the right-hand side's own scratch arrays, views of one block allocated per call: thirteen
+# per-wheel vectors of 4 (omega, steer, vx, vy, Fx, Fy, Mz, Fz, Fsoil, tyre_Nm, brake_Nm, axle_Nm, zero
 # reactions), the hub positions (4, 3), the tyre rows (4, N_OUT), the driver's commands and
 # state derivatives, the chassis derivatives and auxiliaries, the towing force and moment,
 # then the drivetrain derivatives (P.n_dt)

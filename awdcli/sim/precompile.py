@@ -1,9 +1,10 @@
 """Compiling parts of a model's kernels without running them, so that two processes can share
 the first compile of an installation.
 
-The simulation calls its compiled kernels in one order (the tyres' equilibrium, the
-right-hand side, the mode switches, the integrator loop); on the first run they compile one
-after the other. numba compiles a kernel with every kernel it calls linked in, so the
+The simulation calls its compiled kernels in one order (the tyres' first guess, the
+right-hand side for the static equilibrium, then the fixed-step loop, or the variable-step
+integrator's right-hand side and mode switches); on the first run they compile one after the
+other. numba compiles a kernel with every kernel it calls linked in, so the
 right-hand side, the largest, is compiled once for each kernel called from Python that calls
 it: the right-hand side itself (:func:`awdcli.sim.model.rhs_eval`, for the static equilibrium
 and the variable-step integrator), the mode switches of the variable-step integrator

@@ -88,6 +88,19 @@ def substeps(x, P, dt):
 
 
 @numba.njit(cache=True, inline="always")
+def _log_event(log, n_log, t, flags, dd):
+    """Append ``(t, flags, gear, clutch locked)`` to the event log if it has room; the new
+    count."""
+    if n_log < log.shape[0]:
+        log[n_log, 0] = t
+        log[n_log, 1] = flags
+        log[n_log, 2] = dd[DD_DT_GEAR]
+        log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
+        n_log += 1
+    return n_log
+
+
+@numba.njit(cache=True, inline="always")
 def _rk4_step(t, h, x, dd, P, k1, k2, k3, k4, xt, chw, evw):
     """One classic RK4 step of ``h`` from ``(t, x)`` with ``k1 = f(t, x)`` given (in place)."""
     n = x.shape[0]
@@ -183,12 +196,8 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
         dd[DD_SKIP_AUDIT] = 0.0 if i % rec_every == 0 else 1.0
         if j > 0 or start_modes:
             flags, current = update_modes_into(t, x, dd, P, k1, ch, ev)
-            if flags != 0 and n_log < log.shape[0]:
-                log[n_log, 0] = t
-                log[n_log, 1] = flags
-                log[n_log, 2] = dd[DD_DT_GEAR]
-                log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
-                n_log += 1
+            if flags != 0:
+                n_log = _log_event(log, n_log, t, flags, dd)
         if not current:
             rhs(t, x, dd, P, k1, ch, ev)
         if j == 0:
@@ -221,12 +230,7 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
                     n_rhs += 3
                 if n_seg == 2 and seg == 0:
                     if try_stick(ts + tau, x, dd, P, chw.shape[0]):
-                        if n_log < log.shape[0]:
-                            log[n_log, 0] = ts + tau
-                            log[n_log, 1] = FLAG_CLUTCH_LOCK
-                            log[n_log, 2] = dd[DD_DT_GEAR]
-                            log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
-                            n_log += 1
+                        n_log = _log_event(log, n_log, ts + tau, FLAG_CLUTCH_LOCK, dd)
                     rhs(ts + tau, x, dd, P, k1, chw, evw)
                     n_rhs += 1
         n_rhs += n_sub

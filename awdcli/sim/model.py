@@ -132,16 +132,18 @@ MULTIPASS_RAMP_M = 0.5
 # per-wheel vectors of 4 (omega, steer, vx, vy, Fx, Fy, Mz, Fz, Fsoil, tyre_Nm, brake_Nm, axle_Nm, zero
 # reactions), the hub positions (4, 3), the tyre rows (4, N_OUT), the driver's commands and
 # state derivatives, the chassis derivatives and auxiliaries, the towing force and moment,
-# then the drivetrain derivatives (P.n_dt)
+# the rotation matrix for the towing force, then the drivetrain derivatives (P.n_dt)
 _W_VEC = 0
-_W_POS = _W_VEC + 13 * 4
+N_W_VEC = 13
+_W_POS = _W_VEC + N_W_VEC * 4
 _W_TYRE = _W_POS + 12
 _W_CMD = _W_TYRE + 4 * T.N_OUT
 _W_DXD = _W_CMD + N_CMD
 _W_DXC = _W_DXD + N_DRIVER_STATE
 _W_AUX = _W_DXC + N_CHASSIS_STATE
 _W_TOW = _W_AUX + N_CHASSIS_AUX
-_W_DT = _W_TOW + 6
+_W_ROT = _W_TOW + 6
+_W_DT = _W_ROT + 9
 
 
 class SimParams(NamedTuple):
@@ -295,22 +297,12 @@ def rhs(t, x, dd, P, dx, ch, ev):
     xc = x[0:N_CHASSIS_STATE]
     xdt = x[IX_DT:IX_DT + P.n_dt]
     wk = np.empty(_W_DT + P.n_dt)  # scratch (one allocation, views below)
-    omega = wk[0:4]
-    steer = wk[4:8]
-    vx = wk[8:12]
-    vy = wk[12:16]
-    Fx = wk[16:20]
-    Fy = wk[20:24]
-    Mz = wk[24:28]
-    Fz = wk[28:32]
-    Fsoil = wk[32:36]
-    tyre_Nm = wk[36:40]
-    brake_Nm = wk[40:44]
-    axle_Nm = wk[44:48]
-    zero4 = wk[48:52]
-    for i in range(4):
-        Fsoil[i] = 0.0
-        zero4[i] = 0.0
+    vec = wk[_W_VEC:_W_POS].reshape((N_W_VEC, 4))
+    omega, steer, vx, vy = vec[0], vec[1], vec[2], vec[3]
+    Fx, Fy, Mz, Fz = vec[4], vec[5], vec[6], vec[7]
+    Fsoil, tyre_Nm, brake_Nm, axle_Nm, zero4 = vec[8], vec[9], vec[10], vec[11], vec[12]
+    Fsoil[:] = 0.0
+    zero4[:] = 0.0
     pos = wk[_W_POS:_W_POS + 12].reshape((4, 3))
     tyre_out = wk[_W_TYRE:_W_TYRE + 4 * T.N_OUT].reshape((4, T.N_OUT))
     cmd = wk[_W_CMD:_W_CMD + N_CMD]
@@ -319,9 +311,7 @@ def rhs(t, x, dd, P, dx, ch, ev):
     aux = wk[_W_AUX:_W_AUX + N_CHASSIS_AUX]
     fb = wk[_W_TOW:_W_TOW + 3]
     mb = wk[_W_TOW + 3:_W_TOW + 6]
-    for k in range(3):
-        fb[k] = 0.0
-        mb[k] = 0.0
+    wk[_W_TOW:_W_TOW + 6] = 0.0
     dxdt = wk[_W_DT:_W_DT + P.n_dt]
     # ---- driver
     for i in range(4):
@@ -397,7 +387,7 @@ def rhs(t, x, dd, P, dx, ch, ev):
     # chassis equations accelerate (the axles move with the body) takes it
     tow = cmd[CMD_TOW]
     if tow != 0.0:
-        R = np.empty((3, 3))
+        R = wk[_W_ROT:_W_DT].reshape((3, 3))
         rotation_matrix(xc[3], xc[4], xc[5], R)
         psi = xc[5]
         frx = -tow * np.cos(psi)

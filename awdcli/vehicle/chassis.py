@@ -127,10 +127,8 @@ def carried_body_accelerations(vel, force, moment, R, params, out):
     P = wk[42:51].reshape((3, 3))
     B = wk[51:69].reshape((3, 6))
     PB = wk[69:87].reshape((3, 6))
-    for k in range(36):
-        wk[k] = 0.0
-    for k in range(51, 69):
-        wk[k] = 0.0
+    A[:, :] = 0.0
+    B[:, :] = 0.0
     for k in range(3):
         A[k, k] = ms
         for c in range(3):

@@ -23,7 +23,7 @@ from awdcli.study.figures import _curve_figure, _time_history_figure, rating_cha
 from awdcli.study.load import prepare_study_file
 
 from test_study_engine import RUNNER
-from test_study_runners import synthetic_drawbar
+from test_study_runners import synthetic_drawbar, synthetic_ramp_steer
 
 LAYOUTS = ["O-O-O", "O-L-O", "O-VC-O", "O-SS-O", "O-SC-O", "FWD", "RWD"]
 
@@ -110,6 +110,52 @@ def test_force_slip_legend_has_one_entry_per_case_and_the_line_styles():
     assert n == 7
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert labels == [*LAYOUTS, "front axle (solid)", "rear axle (dashed)"]
+
+
+def _with_settle_phase(ch: pd.DataFrame, n_settle: int = 100) -> pd.DataFrame:
+    """A drawbar history whose first samples are the settle phase: no towing force, the
+    vehicle held back (negative drawbar pull, so a negative efficiency)."""
+    ch = ch.copy()
+    tow = np.r_[np.zeros(n_settle), np.linspace(500.0, 8000.0, len(ch) - n_settle)]
+    ch["towing_force_N"] = tow
+    for w in ("FL", "FR", "RL", "RR"):
+        ch.loc[: n_settle - 1, f"Fx_{w}_N"] = -500.0
+    return ch
+
+
+def test_tractive_efficiency_chart_shows_the_test_phase_only():
+    ch = _with_settle_phase(synthetic_drawbar(4000.0, 15.0))
+    cases = pd.DataFrame({"case_id": ["O-L-O"], "layout": ["O-L-O"]})
+    fig, n = _curve_figure("tractive_efficiency", cases, lambda cid: ch, {"O-L-O": MetricContext()}, ["layout"], {})
+    assert n == 1
+    ax = fig.axes[0]
+    eff = next(line for line in ax.lines if line.get_label() == "O-L-O: tractive efficiency")
+    assert len(eff.get_xdata()) == int((ch["towing_force_N"] > 0).sum())
+    y = np.concatenate([np.asarray(line.get_ydata(), float) for line in ax.lines])
+    assert np.nanmin(y) >= 0.0 and ax.get_ylim()[0] > -0.2  # the settle phase is not drawn
+
+
+def test_coinciding_drawbar_pull_curves_differ_in_style():
+    # O-L-O and O-SS-O give the same curve: the later one must not hide the earlier one
+    cases = pd.DataFrame({"case_id": LAYOUTS, "layout": LAYOUTS})
+    fig, n = _curve_figure("drawbar_pull_slip", cases, lambda cid: synthetic_drawbar(4000.0, 15.0),
+                           {c: MetricContext() for c in LAYOUTS}, ["layout"], {})
+    assert n == 7
+    styles = {line.get_label(): (line.get_linestyle(), line.get_linewidth()) for line in fig.axes[0].lines
+              if line.get_label() in LAYOUTS}
+    assert styles["O-L-O"][0] != styles["O-SS-O"][0]
+    assert styles["O-L-O"][1] > styles["O-SS-O"][1]  # the earlier, wider line shows around the later
+
+
+def test_handling_diagram_legend_is_beside_the_axes():
+    cases = pd.DataFrame({"case_id": LAYOUTS, "layout": LAYOUTS})
+    fig, n = _curve_figure("handling_diagram", cases,
+                           lambda cid: synthetic_ramp_steer(0.5 * LAYOUTS.index(cid), 40.0),
+                           {c: MetricContext(wheelbase_m=2.794) for c in LAYOUTS}, ["layout"], {})
+    assert n == 7
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    assert ax.get_legend().get_window_extent().x0 >= ax.get_window_extent().x1  # covers no curve
 
 
 def _rig_table(pressure_bar, mode):

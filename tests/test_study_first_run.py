@@ -72,6 +72,22 @@ def test_case_wall_time_leaves_out_the_compilation():
     assert oc.wall_time_s < 0.5 * COMPILE_TIME["s"], (oc.wall_time_s, COMPILE_TIME["s"])
 
 
+def test_simulation_timings_leave_out_the_compilation(monkeypatch):
+    """``wall_time_s`` and ``real_time_factor`` of a simulation whose stages compile a kernel
+    count the simulation only; ``compile_s`` holds the compile."""
+    from awdcli.sim import run as sim_run
+    from awdcli.sim.result import SimResult
+
+    def compiling_stages(case, stages, progress):
+        fresh_kernel()(np.ones(3))
+        return SimResult(pd.DataFrame({"time_s": [0.0, 1.0]}), {"duration_s": 1.0})
+
+    monkeypatch.setattr(sim_run, "_run_stages", compiling_stages)
+    meta = sim_run.run_stages(None, []).meta
+    assert meta["compile_s"] > 0 and meta["wall_time_s"] < 0.5 * meta["compile_s"]
+    assert meta["real_time_factor"] == pytest.approx(1.0 / meta["wall_time_s"])
+
+
 def test_running_case_reports_simulated_seconds(tmp_path):
     f = tmp_path / "0.txt"
     oc = execute_case(_task(str(f)))
@@ -98,6 +114,24 @@ def test_notice_shown_only_when_something_compiles():
     with compile_notice(stream=buf):
         np.ones(2).sum()
     assert buf.getvalue() == ""
+
+
+def test_on_a_terminal_the_compile_has_its_own_live_line(monkeypatch):
+    """On a terminal the notice is a live line of its own: spinner, elapsed time, the count
+    and name of the kernel compiling (the log line is for files and pipes)."""
+    from rich.console import Console
+
+    from awdcli.study import progress as progress_mod
+
+    buf = io.StringIO()
+    monkeypatch.setattr(progress_mod, "_console",
+                        lambda stream: Console(file=stream, force_terminal=True, width=100))
+    with compile_notice(stream=buf):
+        fresh_kernel()(np.ones(2))
+    text = buf.getvalue()
+    assert COMPILING in text and "kernels  kernel" in text
+    assert "cached for later runs ..." not in text  # no log line on a terminal
+    assert "compiled " in text
 
 
 def test_study_progress_shows_running_cases_in_simulated_seconds(tmp_path):
@@ -149,6 +183,36 @@ def test_study_compiles_once_visibly_before_its_cases(tmp_path, capsys, monkeypa
     assert len(WARM["warm"]) == 1 and WARM["cases"] == [1, 1, 1]  # warmed once, before every case
     err = capsys.readouterr().err
     assert err.index(COMPILING) < err.index("[1/3]")
+
+
+def progress_runner(case, progress=None):
+    """A case of 4 simulated seconds that takes about 1.2 s, reporting as it goes."""
+    for k in range(1, 5):
+        if progress is not None:
+            progress(float(k), 4.0)
+        time.sleep(0.3)
+    return pd.DataFrame({"time_s": [0.0, 1.0], "speed_kmh": [0.0, 1.0]})
+
+
+def test_a_study_run_shows_its_running_case_in_simulated_seconds(tmp_path, capsys, monkeypatch):
+    """End to end: the engine gives the case a progress file, the display reads it while the
+    case runs and logs the simulated seconds (here every 0.1 s instead of 15 s)."""
+    from awdcli.metrics import MetricContext
+    from awdcli.study import progress as progress_mod
+    from awdcli.study.engine import run_study
+    from awdcli.study.executors import SerialExecutor
+    from awdcli.study.spec import StudySpec, prepare
+
+    monkeypatch.setattr(progress_mod, "POLL_S", 0.05)
+    monkeypatch.setattr(progress_mod, "LOG_EVERY_S", 0.1)
+    spec = StudySpec(name="p", base={"soil": "clay"}, matrix={"soil": ["clay"]}, metrics=["max_speed_kmh"],
+                     figures=[])
+    ctx = MetricContext(wheelbase_m=2.8, mass_kg=2000.0, drag_factor_N_per_mps2=1.0)
+    study = prepare(spec, lambda cspec, values, cid: dict(cspec), lambda case: ctx, progress_runner)
+    res = run_study(study, tmp_path / "out", SerialExecutor(), progress=True, figures=False)
+    assert res.exit_code == 0
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("running: ")]
+    assert lines and all(ln.endswith("/4.0 s (simulated)") for ln in lines), lines
 
 
 def test_every_command_says_when_it_compiles(monkeypatch):

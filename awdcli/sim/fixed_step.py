@@ -30,13 +30,29 @@ the wheel's spin inertia), written ``lambda = K g(v) / J`` with ``g(v) = v / (v^
 regularisation.  Measured on the library tyre near free rolling (slips -0.05..0.02, loads
 2-8 kN, 1-3.3 bar): ``(dF_x/di) r^2`` up to 2.6e3 N m^2 on clay, 3.3e3 on sand and 4.6e3 on
 loam; a free-rolling wheel (the undriven axle of FWD/RWD, ``J`` = 1 kg m^2) is the stiffest.
-RK4 is stable for ``|lambda h| < 2.78``; so each step is divided into
-``n = ceil(h STIFF_K g(v) / (J LAMBDA_H))`` equal sub-steps (at most ``MAX_SUBSTEPS``), with
-``STIFF_K = 6000 N m^2`` (1.3 times the measured bound) and ``LAMBDA_H = 2.5``.  At the
-speeds of the manoeuvres (above about 2.5 m/s), and at rest, ``n`` is 1 and the integrator
-is the plain 1 ms RK4 of the thesis.  (A bound of 2000 m/s^2 used before left a free-rolling
-wheel on loam unstable between about 0.5 and 1.7 m/s: its force jumped by several hundred
-newtons late in a drawbar pull test.)
+RK4 is stable for ``|lambda h| < 2.78``.  The bound ``STIFF_K = 6000 N m^2`` (1.3 times the
+measured bound) says which wheels may need sub-steps: those whose ``h STIFF_K g(v) / J``
+exceeds ``LAMBDA_H = 2.5`` (:func:`substeps` gives that bound's count, ``n_b``; at the speeds of
+the manoeuvres, above about 2.5 m/s, and at rest it is 1 and the integrator is the plain
+1 ms RK4 of the thesis).  (A bound of 2000 m/s^2 used before left a free-rolling wheel on loam
+unstable between about 0.5 and 1.7 m/s: its force jumped by several hundred newtons late in a
+drawbar pull test.)  For each of them the right-hand side at the step's start also gives its
+spin stiffness ``S_i = dM_drive/d omega`` [N m s/rad] (``DD_SPIN_EST`` of
+:mod:`awdcli.sim.model`: forward differences of that wheel's tyre model, its warm-start row
+copied; the largest slope at its speed, at the step's end that its first stage predicts, and
+at free rolling where that path crosses it), and the step is divided into
+``n = max_i ceil(h SPIN_SAFETY S_i / (J_i LAMBDA_H))`` equal sub-steps, 1 to ``MAX_SUBSTEPS``.
+``S_i / J_i`` is the magnitude of the wheel's spin eigenvalue (the diagonal of the Jacobian;
+the most negative eigenvalue of the whole model lies within 3 % of the largest, the coupling
+through the chassis, which ``SPIN_SAFETY = 1.05`` covers; with it every sub-step has
+``|lambda h| <= 2.38`` and RK4's factor ``R(-2.38) = 0.54``).  On the library soils the bound
+is about 1.35 times a free-rolling wheel's ``S v`` on loam (about 4.4e3 N m^2 in the slow
+phase of the drawbar pull test) and 2.3 times on clay, so this takes 18-50 % fewer
+right-hand sides than ``n_b`` there.  On a soil stiffer than the bound (a shear modulus of
+1 mm: ``S v`` about 7e4 N m^2) it takes more: the slow wheels stay stable where ``n_b`` let
+them jump to a spurious slip.  Left as before: a wheel above the sub-stepping speed gets no
+stiffness, so on such a soil a fast wheel's plain step may still be unstable (the bound
+holds for the library soils), and ``MAX_SUBSTEPS`` caps the count below about 0.6 m/s there.
 
 :func:`rk4_chunk` integrates a given number of steps from the current state (in place), so
 the caller can report progress between chunks.  It returns a status: ``STATUS_OK``,
@@ -50,7 +66,19 @@ import numba
 import numpy as np
 
 from awdcli.sim.channels import CH_CLUTCH_CMD
-from awdcli.sim.model import DD_CLUTCH_LOCKED, DD_DT_GEAR, DD_SKIP_AUDIT, DD_STOPPED, IX_DT, N_EV, rhs, rhs_eval
+from awdcli.sim.model import (
+    DD_CLUTCH_LOCKED,
+    DD_DT_GEAR,
+    DD_SKIP_AUDIT,
+    DD_SPIN_EST,
+    DD_SPIN_H,
+    DD_SPIN_STIFF,
+    DD_STOPPED,
+    IX_DT,
+    N_EV,
+    rhs,
+    rhs_eval,
+)
 from awdcli.sim.modes import FLAG_CLUTCH_LOCK, clutch_crossing, try_stick, update_modes_into
 from awdcli.terra.contact import warm_start
 
@@ -61,6 +89,7 @@ STATUS_NONFINITE = 2
 STIFF_K = 6000.0  # bound of (dF_x/di) r^2 near free rolling [N m^2]
 LAMBDA_H = 2.5  # largest |lambda h| of a sub-step (RK4 is stable below 2.78) [-]
 MAX_SUBSTEPS = 50
+SPIN_SAFETY = 1.05  # factor on the spin stiffness computed at the step's start [-]
 
 #: Columns of the event log: time [s], flags (awdcli.sim.modes FLAG_*), gear, clutch locked.
 N_LOG_COLS = 4
@@ -82,6 +111,30 @@ def substeps(x, P, dt):
     n = int(np.ceil(dt * STIFF_K * g / LAMBDA_H))
     if n < 1:
         n = 1
+    if n > MAX_SUBSTEPS:
+        n = MAX_SUBSTEPS
+    return n
+
+
+@numba.njit(cache=True, inline="always")
+def spin_threshold(dt):
+    """``dd[DD_SPIN_EST]`` for a step of ``dt`` [s]: the ``g(v) / J`` [s/(kg m^3)] of
+    :func:`substeps` above which a wheel's bound asks for sub-steps, and its spin stiffness
+    is computed."""
+    return LAMBDA_H / (dt * STIFF_K)
+
+
+@numba.njit(cache=True, inline="always")
+def spin_substeps(dd, P, dt):
+    """Sub-steps of a step of ``dt`` from the wheels' spin stiffnesses ``dd[DD_SPIN_STIFF + i]``
+    computed at its start (module docstring), 1 to ``MAX_SUBSTEPS``."""
+    n = 1
+    for i in range(4):
+        tyre = P.tyre_f if i < 2 else P.tyre_r
+        lam_h = dt * SPIN_SAFETY * dd[DD_SPIN_STIFF + i] / tyre.inertia
+        ni = int(np.ceil(lam_h / LAMBDA_H))
+        if ni > n:
+            n = ni
     if n > MAX_SUBSTEPS:
         n = MAX_SUBSTEPS
     return n
@@ -164,6 +217,7 @@ def rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, lo
     res = _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log, start_modes)
     warm_start(P.topt.warm, False)
     dd[DD_SKIP_AUDIT] = 0.0
+    dd[DD_SPIN_EST] = 0.0
     return res
 
 
@@ -194,6 +248,9 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
         current = False
         # the row of step i is recorded every rec_every steps
         dd[DD_SKIP_AUDIT] = 0.0 if i % rec_every == 0 else 1.0
+        # the slow wheels' spin stiffness comes with that row
+        dd[DD_SPIN_EST] = spin_threshold(dt)
+        dd[DD_SPIN_H] = dt
         if j > 0 or start_modes:
             flags, current = update_modes_into(t, x, dd, P, k1, ch, ev)
             if flags != 0:
@@ -211,7 +268,8 @@ def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, l
         if dd[DD_STOPPED] > 0.5:
             return STATUS_STOPPED, j, n_rec, n_log, -1, n_rhs
         dd[DD_SKIP_AUDIT] = 1.0  # the stages' channel rows are never recorded
-        n_sub = substeps(x, P, dt)
+        n_sub = spin_substeps(dd, P, dt)
+        dd[DD_SPIN_EST] = 0.0
         h = dt / n_sub
         for sub in range(n_sub):
             ts = t + sub * h

@@ -23,7 +23,17 @@ indices ``0..N_DRIVER_DISC-1``) followed by ``DD_CLUTCH_LOCKED`` (clutch stuck, 
 previous step [rad/s], for the fixed-step stick detection), ``DD_STOPPED`` and
 ``DD_SKIP_AUDIT`` (not a state of the model: 1 while the caller will not record the channel
 row, the intermediate stages of the fixed-step integrator, which then leaves the energy-audit
-powers out of it as NaN; 0, the default, fills them).
+powers out of it as NaN; 0, the default, fills them), ``DD_SPIN_EST``, ``DD_SPIN_STIFF..+4``
+and ``DD_SPIN_H``
+(not states either: while ``DD_SPIN_EST`` is positive, each wheel whose ``g(v) / J`` of
+:func:`awdcli.sim.fixed_step.substeps` exceeds it gets its spin stiffness ``S = d(M_drive)/d
+omega`` [N m s/rad], the slope of the soil's resisting torque for the wheel's present load,
+sinkage and rut, in ``DD_SPIN_STIFF + i`` (0 for the other wheels), by forward differences
+of its tyre model: the largest slope at its own speed, at the end of the step of
+``DD_SPIN_H`` [s] that its spin derivative predicts, and at free rolling ``v_x / r_d`` where
+that path crosses it (the slip curve is steepest near free rolling), so that a wheel that a
+step carries from high slip towards free rolling is not under-rated.  The fixed-step
+integrator's sub-steps at low speed are sized from it).
 
 Couplings assembled here (the physics stays in its packages):
 
@@ -87,6 +97,7 @@ from awdcli.sim.driver import (
 from awdcli.sim import channels as C
 from awdcli.terra import columns as T
 from awdcli.terra.contact import wheel_position, wheel_position_warm
+from awdcli.terra.params import N_WARM
 from awdcli.vehicle.body import aero_drag, rotation_matrix
 from awdcli.vehicle.chassis import (
     IX_DZW,
@@ -110,7 +121,15 @@ DD_DT_GEAR = N_DRIVER_DISC + 1
 DD_PREV_SLIP = N_DRIVER_DISC + 2
 DD_STOPPED = N_DRIVER_DISC + 3
 DD_SKIP_AUDIT = N_DRIVER_DISC + 4
-N_DD = N_DRIVER_DISC + 5
+DD_SPIN_EST = N_DRIVER_DISC + 5
+DD_SPIN_STIFF = N_DRIVER_DISC + 6  # 4 wheels
+DD_SPIN_H = N_DRIVER_DISC + 10
+N_DD = N_DRIVER_DISC + 11
+
+#: Forward-difference step of the spin stiffness, relative to max(|omega|, 1 rad/s) [-].
+SPIN_FD_REL = 1e-5
+#: Spin speeds closer than this, relative to max(|v_x / r_d|, 1 rad/s), share one slope [-].
+SPIN_FREE_BAND = 0.01
 
 CONTACT_TERRA = 0
 CONTACT_FRICTIONLESS = 1
@@ -132,7 +151,8 @@ MULTIPASS_RAMP_M = 0.5
 # per-wheel vectors of 4 (omega, steer, vx, vy, Fx, Fy, Mz, Fz, Fsoil, tyre_Nm, brake_Nm, axle_Nm, zero
 # reactions), the hub positions (4, 3), the tyre rows (4, N_OUT), the driver's commands and
 # state derivatives, the chassis derivatives and auxiliaries, the towing force and moment,
-# the rotation matrix for the towing force, then the drivetrain derivatives (P.n_dt)
+# the rotation matrix for the towing force, the spin-stiffness difference's warm-start row and
+# tyre row, then the drivetrain derivatives (P.n_dt)
 _W_VEC = 0
 N_W_VEC = 13
 _W_POS = _W_VEC + N_W_VEC * 4
@@ -143,7 +163,9 @@ _W_DXC = _W_DXD + N_DRIVER_STATE
 _W_AUX = _W_DXC + N_CHASSIS_STATE
 _W_TOW = _W_AUX + N_CHASSIS_AUX
 _W_ROT = _W_TOW + 6
-_W_DT = _W_ROT + 9
+_W_SPIN_IN = _W_ROT + 9
+_W_SPIN = _W_SPIN_IN + 20
+_W_DT = _W_SPIN + N_WARM + T.N_OUT
 
 
 class SimParams(NamedTuple):
@@ -274,6 +296,54 @@ def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, reaction_
 
 
 @numba.njit(cache=True)
+def _spin_slope(spin_in, vx, vy, w, m_w, soil, tyre, topt, warm, wk):
+    """Slope ``d(M_drive)/d omega`` [N m s/rad] of one wheel's soil torque at spin speed ``w``
+    [rad/s] by a forward difference of its tyre model (``spin_in`` the wheel's contact inputs
+    of :func:`rhs`; ``m_w`` the torque at ``w`` [N m], NaN when not known), from copies of its
+    warm-start row ``warm`` so that the row itself is kept."""
+    wcopy = wk[_W_SPIN:_W_SPIN + N_WARM]
+    row2 = wk[_W_SPIN + N_WARM:_W_DT]
+    pen, pen_rate, rd, rp, rn = spin_in[0], spin_in[1], spin_in[2], spin_in[3], spin_in[4]
+    if not np.isfinite(m_w):
+        wcopy[:] = warm
+        wheel_position_warm(pen, pen_rate, vx, vy, w, rd, rp, rn, soil, tyre, topt, wcopy, row2)
+        m_w = row2[T.DRIVE_TORQUE]
+    d = SPIN_FD_REL * max(abs(w), 1.0)
+    wcopy[:] = warm
+    wheel_position_warm(pen, pen_rate, vx, vy, w + d, rd, rp, rn, soil, tyre, topt, wcopy, row2)
+    return (row2[T.DRIVE_TORQUE] - m_w) / d
+
+
+@numba.njit(cache=True)
+def _spin_stiffness(u, vx, vy, omega, tyre_out, spin_in, dxdt, spin_est, dd, P, wk):
+    """``dd[DD_SPIN_STIFF + i]``: the spin stiffness [N m s/rad] of each wheel whose ``g(v) / J``
+    exceeds ``spin_est`` (module docstring), 0 for the others."""
+    h = dd[DD_SPIN_H]
+    for i in range(4):
+        dd[DD_SPIN_STIFF + i] = 0.0
+        tyre = P.tyre_f if i < 2 else P.tyre_r
+        r = tyre.rolling_radius
+        v = max(abs(u), abs(omega[i]) * r)
+        if not (v / (v * v + P.topt.v_eps * P.topt.v_eps) / tyre.inertia > spin_est):
+            continue
+        w = omega[i]
+        stiff = _spin_slope(spin_in[i], vx[i], vy[i], w, tyre_out[i, T.DRIVE_TORQUE], P.soil, tyre, P.topt,
+                            P.topt.warm[i], wk)
+        # the first stage's prediction of the step's end, and free rolling where the slip curve
+        # is steepest: the slope at the far end of the path and at free rolling on it as well
+        w1 = w + h * dxdt[P.wheel_state[i]]
+        w0 = vx[i] / r
+        band = SPIN_FREE_BAND * max(abs(w0), 1.0)
+        if abs(w1 - w) > band:
+            stiff = max(stiff, _spin_slope(spin_in[i], vx[i], vy[i], w1, np.nan, P.soil, tyre, P.topt,
+                                           P.topt.warm[i], wk))
+        if min(w, w1) < w0 < max(w, w1) and abs(w0 - w) > band and abs(w0 - w1) > band:
+            stiff = max(stiff, _spin_slope(spin_in[i], vx[i], vy[i], w0, np.nan, P.soil, tyre, P.topt,
+                                           P.topt.warm[i], wk))
+        dd[DD_SPIN_STIFF + i] = stiff
+
+
+@numba.njit(cache=True)
 def rhs(t, x, dd, P, dx, ch, ev):
     """Time derivative of the vehicle state, output channels and event values.
 
@@ -332,6 +402,8 @@ def rhs(t, x, dd, P, dx, ch, ev):
     # ---- hub kinematics (eq. 4.56-4.61)
     chassis_hub_kinematics(xc, steer, veh, vx, vy, pos)
     # ---- tyre-soil contact per wheel, front first (their ruts feed the rear wheels)
+    spin_est = dd[DD_SPIN_EST]
+    spin_in = wk[_W_SPIN_IN:_W_SPIN].reshape((4, 5))
     blend = 0.0
     if P.multipass_on:
         s = x[IX_TRAVEL] - (veh.wheelbase_m - 0.5 * MULTIPASS_RAMP_M)
@@ -361,6 +433,13 @@ def rhs(t, x, dd, P, dx, ch, ev):
             # this wheel's warm-start row (in use while the fixed-step integrator runs)
             wheel_position_warm(pen, pen_rate, vx[i], vy[i], omega[i], rd, rp, rn, P.soil, tyre,
                                 P.topt, P.topt.warm[i], row)
+            if spin_est > 0.0:
+                # the contact's inputs, for the spin stiffness below
+                spin_in[i, 0] = pen
+                spin_in[i, 1] = pen_rate
+                spin_in[i, 2] = rd
+                spin_in[i, 3] = rp
+                spin_in[i, 4] = rn
         else:
             wheel_position(pen, pen_rate, vx[i], vy[i], omega[i], rd, rp, rn, P.soil, tyre, P.topt, row)
     for i in range(4):
@@ -381,13 +460,15 @@ def rhs(t, x, dd, P, dx, ch, ev):
     for i in range(4):
         axle_Nm[i] = P.net.inertia[N_WHEEL[i]] * dxdt[P.wheel_state[i]] - tyre_Nm[i]
     reaction_Nm = axle_Nm if P.axle_reaction else zero4
+    if spin_est > 0.0 and P.topt.warm.shape[0] >= 4:
+        _spin_stiffness(xc[IX_VEL], vx, vy, omega, tyre_out, spin_in, dxdt, spin_est, dd, P, wk)
     # ---- chassis (eq. 4.1-4.27, 4.29-4.55, 4.60-4.65)
     # towing force at the hitch: horizontal, backwards along the heading, applied to the body
     # as an external force and its moment about the CG, so the whole vehicle mass that the
     # chassis equations accelerate (the axles move with the body) takes it
     tow = cmd[CMD_TOW]
     if tow != 0.0:
-        R = wk[_W_ROT:_W_DT].reshape((3, 3))
+        R = wk[_W_ROT:_W_ROT + 9].reshape((3, 3))
         rotation_matrix(xc[3], xc[4], xc[5], R)
         psi = xc[5]
         frx = -tow * np.cos(psi)

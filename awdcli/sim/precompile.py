@@ -16,7 +16,7 @@ cache, where the simulating process loads them:
 
 * ``"rhs"``: the right-hand side, compiled by the process that then simulates;
 * ``"modes"``: for the fixed-step integrator the small kernels its loop calls besides the
-  right-hand side (sub-steps, the clutch's zero crossing, the driver's shift and load
+  right-hand side (the clutch's zero crossing, the driver's shift and load
   updates, the driveline projection, the units' mode switch, the tyres' warm start), for a
   variable-step integrator :func:`awdcli.sim.modes.update_modes` (which links a copy of the
   right-hand side); for both the tyres' load-driven contact of the static equilibrium's first
@@ -33,7 +33,6 @@ import numpy as np
 
 from awdcli.sim import driver as D
 from awdcli.sim import modes as M
-from awdcli.sim.fixed_step import substeps
 from awdcli.sim.model import rhs_eval
 from awdcli.terra.columns import N_OUT
 from awdcli.terra.contact import warm_start, wheel_load
@@ -76,7 +75,6 @@ def part_kernels(model, part: str, method: str = "rk4") -> list:
     drv = numba.typeof(model.P.drv)
     warm = numba.typeof(model.P.topt.warm)
     return tyre + [
-        (substeps, (X, P, f8)),
         (M.clutch_crossing, (X, DD, P, X, f8, f8)),
         (M.driver_gear, (f8, DD, P)),
         (M.project_driveline, (X, P, i8, b1)),

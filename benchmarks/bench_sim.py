@@ -5,16 +5,20 @@ the full model for each layout family, once with the compiled fixed-step RK4 (1 
 with solve_ivp, and prints simulated time / wall time.  The first run of each layout also
 compiles (numba caches the result), so every case is run once untimed first.
 
-Measured on the current model (best of 2 single runs, 2-core development machine, 30 s on
-clay, kernels at LLVM level 1; the machine's speed drifted by up to 30 % between runs): rk4
-9.7-10.5x for the open, locked, static-split, FWD and RWD families (about 20 us per
-right-hand side, 4 per 1 ms step plus the low-speed sub-steps of the launch), 6.0x O-VC-O
-(in the hump mode 58 % of the run), 7.0x O-SS-O, 8.2x O-SC-O (the same number of right-hand
-sides; each visco-lock unit adds its rheology, bulk pressure, plate drift and edge contact of
-eq. 5.58, and the massless coordinate's Newton iterations, median 5 torque evaluations beyond
-the first). Against the previous version, in interleaved runs (best of 4): -5 % time O-O-O,
--17 % O-VC-O, from the energy-audit powers computed only for the recorded rows and the scratch
-arrays of one block. Before the axle torque reactions, the energy audit and the hump physics
+Measured on the current model (30 s on clay, kernels at LLVM level 1, 2-core development
+machine, whose speed drifts by up to 30 % within minutes): rk4 12.9-13.6x for the open,
+locked, static-split, FWD and RWD families, 10.2x O-SS-O, 10.0x O-SC-O and 7.95x O-VC-O (in
+the hump mode 58 % of the run) in one run of every family; about 20 us per right-hand side
+without a visco-lock unit, 4 per 1 ms step plus the low-speed sub-steps of the launch, and
+about 30 us with one (each unit adds its rheology, bulk pressure, plate drift and edge contact
+of eq. 5.58, and the massless coordinate's Newton iterations, median 5 torque evaluations
+beyond the first).  The launch's sub-steps are sized from the slow wheels' spin stiffness
+(:mod:`awdcli.sim.fixed_step`): 12 % fewer right-hand sides than with the stiffness bound
+alone (142 000 to 124 700 for O-O-O), and in interleaved runs of the two versions (2 pairs
+each) -11 to -27 % time O-O-O, -10 to -16 % O-VC-O, -2 to -9 % O-SS-O, -9 to -13 % O-SC-O,
+-11 to -26 % FWD.  Against the version before, in interleaved runs (best of 4): -5 % time
+O-O-O, -17 % O-VC-O, from the energy-audit powers computed only for the recorded rows and
+the scratch arrays of one block. Before the axle torque reactions, the energy audit and the hump physics
 of eq. 5.58 alone the same runs gave 12.3-14.2x and 11.5-12.0x (best of 3, a shared machine).
 LSODA 9-10x, RWD 5.7x, visco-lock families 1.4-1.6x (earlier model; there LSODA takes about
 10 000 right-hand sides per simulated second, each about 70 us called from Python, in

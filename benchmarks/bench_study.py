@@ -4,10 +4,14 @@ Usage::
 
     python benchmarks/bench_study.py                 # quick-start study, 2 jobs
     python benchmarks/bench_study.py --layouts       # also the 21-case layout study (fig. 6.13)
+    python benchmarks/bench_study.py --uncertainty   # also the 140-case uncertainty example
     python benchmarks/bench_study.py --jobs 1 --out /tmp/bench
 
 Reports wall times [s]: preparing (resolving and hashing) each study, running it with the
 local executor, re-running it from the cache, and evaluating the metrics of one stored case.
+The uncertainty example (``studies/uncertainty/layouts_loam.yaml``) should run in under
+15 minutes with two jobs; measured 11 min 36 s of wall time (``awdcli run``, 2 cores, nothing
+else running; docs/uncertainty.md).
 """
 
 from __future__ import annotations
@@ -56,12 +60,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--layouts", action="store_true", help="also run studies/thesis/layouts_traction.yaml")
+    ap.add_argument("--uncertainty", action="store_true",
+                    help="also run studies/uncertainty/layouts_loam.yaml (about 12 minutes on 2 cores)")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args()
     base = args.out or Path(tempfile.mkdtemp(prefix="awdcli-bench-"))
     studies = [ROOT / "studies" / "quickstart.yaml"]
     if args.layouts:
         studies.append(ROOT / "studies" / "thesis" / "layouts_traction.yaml")
+    if args.uncertainty:
+        studies.append(ROOT / "studies" / "uncertainty" / "layouts_loam.yaml")
     for s in studies:
         r = bench(s, base / s.stem, args.jobs)
         print(f"{r['study']}: {r['cases']} cases ({r['failed']} failed), jobs={args.jobs}")

@@ -158,3 +158,27 @@ def test_fwd_crawl_to_full_slip_is_stable_and_follows_lsoda():
     n = min(len(a), len(b))
     assert np.max(np.abs(fx[:n] - b["Fx_RL_N"].to_numpy()[:n])) < 30.0
     assert np.max(np.abs(a["vx_mps"].to_numpy()[:n] - b["vx_mps"].to_numpy()[:n])) < 0.02
+
+
+def test_the_test_contact_has_no_spin_stiffness():
+    """The frictionless test contact puts no soil torque on a wheel: a slow step computes no
+    stiffness there (it would difference the tyre model on inputs the contact never set)."""
+    from awdcli.sim.build import build_model
+    from awdcli.sim.model import CONTACT_FRICTIONLESS
+
+    case = load_case({"vehicle": "defender110", "soil": "clay", "layout": "O-O-O",
+                      "manoeuvre": {"type": "custom", "duration_s": 1.0,
+                                    "clutch": {"time_s": [0, 1], "value": [0, 0]}}})
+    (stage,) = plan_manoeuvre(case.manoeuvre, case.vehicle)
+    m = build_model(case, stage, contact=CONTACT_FRICTIONLESS, contact_k_Npm=[2e5] * 4)
+    x = m.x0.copy()
+    x[12:16] = 0.38 - 0.02  # hubs in the contact
+    x[6] = 0.5  # slow: every wheel's bound asks for sub-steps
+    d = m.dd0.copy()
+    d[DD_SPIN_STIFF:DD_SPIN_STIFF + 4] = 123.0  # a stale value must not survive
+    d[DD_SPIN_EST] = spin_threshold(DT)
+    d[DD_SPIN_H] = DT
+    assert substeps(x, m.P, DT) > 1
+    rhs_eval(0.0, x, d, m.P, m.n_ch)
+    assert np.all(d[DD_SPIN_STIFF:DD_SPIN_STIFF + 4] == 0.0)
+    assert spin_substeps(d, m.P, DT) == 1

@@ -460,8 +460,12 @@ def rhs(t, x, dd, P, dx, ch, ev):
     for i in range(4):
         axle_Nm[i] = P.net.inertia[N_WHEEL[i]] * dxdt[P.wheel_state[i]] - tyre_Nm[i]
     reaction_Nm = axle_Nm if P.axle_reaction else zero4
-    if spin_est > 0.0 and P.topt.warm.shape[0] >= 4:
-        _spin_stiffness(xc[IX_VEL], vx, vy, omega, tyre_out, spin_in, dxdt, spin_est, dd, P, wk)
+    if spin_est > 0.0:
+        if P.contact != CONTACT_FRICTIONLESS and P.topt.warm.shape[0] >= 4:
+            _spin_stiffness(xc[IX_VEL], vx, vy, omega, tyre_out, spin_in, dxdt, spin_est, dd, P, wk)
+        else:  # no soil torque (the test contact), or no warm-start rows to copy
+            for i in range(4):
+                dd[DD_SPIN_STIFF + i] = 0.0
     # ---- chassis (eq. 4.1-4.27, 4.29-4.55, 4.60-4.65)
     # towing force at the hitch: horizontal, backwards along the heading, applied to the body
     # as an external force and its moment about the CG, so the whole vehicle mass that the

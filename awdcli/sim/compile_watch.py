@@ -1,7 +1,7 @@
 """Watching the just-in-time compilation of the numerical kernels.
 
 The hot kernels are ``numba.njit(cache=True)`` functions: the first call of a kernel in a
-fresh installation compiles it (about 80 s of CPU time for the whole simulator), later
+fresh installation compiles it (about 85 s of CPU time for the whole simulator), later
 processes load it from numba's cache (``NUMBA_CACHE_DIR``, default ``__pycache__`` beside the
 sources). :class:`CompileWatch` counts the kernels compiled while it is active and the wall
 time they took, so that timings can leave the compile out and a display can say what is

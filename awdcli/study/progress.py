@@ -73,7 +73,7 @@ def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
         if console is None:
             console = state["console"] = _console(stream)
             if not console.is_terminal:
-                print(f"{COMPILING}: about 80 s of CPU time, cached for later runs ...",
+                print(f"{COMPILING}: about 85 s of CPU time, cached for later runs ...",
                       file=stream, flush=True)
         if console.is_terminal:
             if "bar" not in state:

@@ -78,6 +78,7 @@ from awdcli.sim.model import (
     N_EV,
     rhs,
     rhs_eval,
+    spin_rate,
 )
 from awdcli.sim.modes import FLAG_CLUTCH_LOCK, clutch_crossing, try_stick, update_modes_into
 from awdcli.terra.contact import warm_start
@@ -97,15 +98,12 @@ N_LOG_COLS = 4
 
 @numba.njit(cache=True)
 def substeps(x, P, dt):
-    """Number of RK4 sub-steps for a step ``dt`` at state ``x`` (module docstring)."""
-    eps = P.topt.v_eps
-    u = abs(x[6])
+    """The stiffness bound's count ``n_b`` of RK4 sub-steps for a step ``dt`` at state ``x``
+    (module docstring): 1 where no wheel is slow enough to need its stiffness; the loop sizes
+    the sub-steps from the stiffness itself (:func:`spin_substeps`)."""
     g = 0.0
     for i in range(4):
-        tyre = P.tyre_f if i < 2 else P.tyre_r
-        r = tyre.rolling_radius
-        v = max(u, abs(x[IX_DT + P.wheel_state[i]]) * r)
-        gi = v / (v * v + eps * eps) / tyre.inertia
+        gi = spin_rate(x[6], x[IX_DT + P.wheel_state[i]], P.tyre_f if i < 2 else P.tyre_r, P.topt.v_eps)
         if gi > g:
             g = gi
     n = int(np.ceil(dt * STIFF_K * g / LAMBDA_H))

@@ -295,6 +295,16 @@ def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, reaction_
     ch[C.CH_E_CHASSIS] = chassis_energy(xc, veh, P.grade, P.camber)
 
 
+@numba.njit(cache=True, inline="always")
+def spin_rate(u, omega, tyre, v_eps):
+    """``g(v) / J`` [s/(kg m^3)] of a wheel turning at ``omega`` [rad/s] on a vehicle at ``u``
+    [m/s]: ``g(v) = v / (v^2 + v_eps^2)`` with ``v`` the larger of the vehicle and tread speeds,
+    ``J`` the wheel's spin inertia; its spin eigenvalue is about ``K g(v) / J`` for a slip
+    stiffness ``K = (dF_x/di) r^2`` (:mod:`awdcli.sim.fixed_step`)."""
+    v = max(abs(u), abs(omega) * tyre.rolling_radius)
+    return v / (v * v + v_eps * v_eps) / tyre.inertia
+
+
 @numba.njit(cache=True)
 def _spin_slope(spin_in, vx, vy, w, m_w, soil, tyre, topt, warm, wk):
     """Slope ``d(M_drive)/d omega`` [N m s/rad] of one wheel's soil torque at spin speed ``w``
@@ -322,9 +332,7 @@ def _spin_stiffness(u, vx, vy, omega, tyre_out, spin_in, dxdt, spin_est, dd, P, 
     for i in range(4):
         dd[DD_SPIN_STIFF + i] = 0.0
         tyre = P.tyre_f if i < 2 else P.tyre_r
-        r = tyre.rolling_radius
-        v = max(abs(u), abs(omega[i]) * r)
-        if not (v / (v * v + P.topt.v_eps * P.topt.v_eps) / tyre.inertia > spin_est):
+        if not (spin_rate(u, omega[i], tyre, P.topt.v_eps) > spin_est):
             continue
         w = omega[i]
         stiff = _spin_slope(spin_in[i], vx[i], vy[i], w, tyre_out[i, T.DRIVE_TORQUE], P.soil, tyre, P.topt,
@@ -332,7 +340,7 @@ def _spin_stiffness(u, vx, vy, omega, tyre_out, spin_in, dxdt, spin_est, dd, P, 
         # the first stage's prediction of the step's end, and free rolling where the slip curve
         # is steepest: the slope at the far end of the path and at free rolling on it as well
         w1 = w + h * dxdt[P.wheel_state[i]]
-        w0 = vx[i] / r
+        w0 = vx[i] / tyre.rolling_radius
         band = SPIN_FREE_BAND * max(abs(w0), 1.0)
         if abs(w1 - w) > band:
             stiff = max(stiff, _spin_slope(spin_in[i], vx[i], vy[i], w1, np.nan, P.soil, tyre, P.topt,

@@ -1,4 +1,4 @@
-"""Viscous shear torque: closed forms 5.10 and 5.15-5.17, quadrature of eq. 5.4, fig. 5.9."""
+"""Viscous shear torque: closed forms 5.10 and 5.15-5.17, the closed form of eq. 5.4 against quadrature, fig. 5.9."""
 
 from __future__ import annotations
 
@@ -141,3 +141,67 @@ def test_pack_torque_slope_is_its_derivative(lsd2, w, temp, xi, law, sign):
     fd = (pack_torque_props(w + h, xi, rho, nu, gc, p) - pack_torque_props(w - h, xi, rho, nu, gc, p)) / (2 * h)
     assert slope > 0.0
     assert slope == pytest.approx(fd, rel=1e-5)
+
+
+# the closed form of the Tung-Linden integrals (awdcli.visco.shear.face_moments)
+_S, _MU0, _GC = 1.9e-4, 30.0, 100.0
+_RI, _RS, _RO = 0.0356, 0.050, 0.0585
+_T_SWITCH_W = 0.25 * _S * _GC / _RO  # the speed at which t(r_out) = T_SERIES
+
+
+def _reference_moments(w, m):
+    def tau(r):
+        g = w * r / _S
+        return _MU0 * (1.0 + g / _GC) ** m * g
+
+    def dtau(r):
+        g = w * r / _S
+        return _MU0 * (1.0 + g / _GC) ** m * (1.0 + m * g / (_GC + g)) * r / _S
+
+    kw = {"epsabs": 0.0, "epsrel": 1e-13, "limit": 200}
+    return (quad(lambda r: tau(r) * r * r, _RI, _RO, **kw)[0],
+            quad(lambda r: dtau(r) * r * r, _RI, _RO, **kw)[0],
+            quad(lambda r: tau(r) * (r - _RS), _RS, _RO, **kw)[0])
+
+
+@pytest.mark.parametrize("m", [0.0, -0.3586, -0.85, -0.999])
+@pytest.mark.parametrize("w", [1e-7, 1e-3, 0.03, _T_SWITCH_W * (1 - 1e-12), _T_SWITCH_W * (1 + 1e-12),
+                               0.2, 1.0, 10.0, 300.0, 1e4])
+def test_tung_linden_closed_form_against_adaptive_quadrature(w, m):
+    """Torque moment, its slope and the tab twist moment against scipy's adaptive quadrature
+    of eq. 5.4/5.6/5.83, on both sides of the switch from the series to the closed form
+    (``t(r_out) = 0.25``), from the Newtonian range to far above ``gc``."""
+    from awdcli.visco.shear import face_moments
+
+    torque, slope, twist, f_out = face_moments(w, _S, _MU0, _GC, m, _RI, _RS, _RO)
+    ref = _reference_moments(w, m)
+    assert torque == pytest.approx(ref[0], rel=1e-10)
+    assert slope == pytest.approx(ref[1], rel=1e-10)
+    assert twist == pytest.approx(ref[2], rel=1e-10)
+    assert f_out == pytest.approx((1.0 + w * _RO / (_S * _GC)) ** m, rel=1e-14)
+
+
+def test_tung_linden_primitives_hand_values_and_continuity():
+    """``Phi_k(t) = int_0^t (1+s)^m s^k ds``: with m = 0 it is ``t^(k+1) / (k+1)``; with
+    m = -0.5 and t = 3, ``Phi_1 = int_1^4 (u^0.5 - u^-0.5) du = 8/3``; the series and the
+    closed form meet at t = 0.25."""
+    from awdcli.visco.shear import T_SERIES, tl_primitives
+
+    for t in (0.05, 0.25, 2.0):
+        p1, p2, p3, f = tl_primitives(t, 0.0)
+        assert (p1, p2, p3, f) == pytest.approx((t**2 / 2, t**3 / 3, t**4 / 4, 1.0), rel=1e-13)
+    p1, _, _, f = tl_primitives(3.0, -0.5)
+    assert p1 == pytest.approx(8.0 / 3.0, rel=1e-14) and f == pytest.approx(0.5, rel=1e-15)
+    for m in (-0.2, -0.6, -0.95):
+        below = tl_primitives(T_SERIES * (1 - 1e-13), m)
+        above = tl_primitives(T_SERIES, m)
+        for a, b in zip(below, above):
+            assert a == pytest.approx(b, rel=1e-10)
+
+
+def test_tung_linden_at_rest_is_the_newtonian_slope():
+    from awdcli.visco.shear import face_moments
+
+    torque, slope, twist, f_out = face_moments(0.0, _S, _MU0, _GC, -0.5, _RI, _RS, _RO)
+    assert (torque, twist, f_out) == (0.0, 0.0, 1.0)
+    assert slope == pytest.approx(_MU0 * (_RO**4 - _RI**4) / (4 * _S), rel=1e-14)

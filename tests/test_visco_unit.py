@@ -113,11 +113,14 @@ def test_hump_mode_switch_and_hysteresis(vc):
     ch = np.zeros(N_UNIT_CHANNELS)
     unit_rhs(10.0, x, vc, dx, ch)
     assert ch[CH_MODE] == MODE_HUMP and ch[CH_COULOMB] > 0.0 and dx[X_PLATE] == 0.0
-    # speed falls but the pressure stays high: stays in hump (irrevocable while pressurised)
-    assert not update_mode(0.0, x, vc)
+    # the slip falls, the pressure stays high: the contact force holds the plates (eq. 5.88)
+    assert not update_mode(0.2, x, vc)
     assert x[X_MODE] == MODE_HUMP
-    # speed and pressure fall: back to shear
+    # cold fluid, low bulk pressure, slow slip: still pressed onto the stop
     x[X_CORE_K] = 300.0
+    assert not update_mode(0.2, x, vc)
+    assert x[X_MODE] == MODE_HUMP
+    # no slip, no film force: the plates separate, back to shear
     assert update_mode(0.0, x, vc)
     assert x[X_MODE] == MODE_SHEAR
     # lower model levels never hump

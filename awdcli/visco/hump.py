@@ -64,7 +64,7 @@ import numba
 
 from awdcli.visco.params import UnitParams
 from awdcli.visco.rheology import shear_factor
-from awdcli.visco.shear import fluid_state, stress_moment
+from awdcli.visco.shear import face_moments, fluid_state
 
 
 @numba.njit(cache=True)
@@ -122,6 +122,14 @@ def torsional_rigidity(p: UnitParams):
 
 
 @numba.njit(cache=True)
+def twist_from_moments(diff_Pam2, p: UnitParams):
+    """Tip twist [rad] of a tab from the difference ``diff_Pam2`` [Pa m^2] of the twist
+    moments ``int tau (r - r_slot) dr`` of side 2 and side 1 (:func:`awdcli.visco.shear.face_moments`):
+    moment per unit length ``(tau2 - tau1) l t / 2`` over the torsional rigidity, eq. 5.85."""
+    return diff_Pam2 * p.tab_width_m * 0.5 * p.plate_thickness_m / torsional_rigidity(p)  # eq. 5.85
+
+
+@numba.njit(cache=True)
 def shear_twist(w_radps, s1_m, s2_m, temp_K, p: UnitParams):
     """Tip twist [rad] of a tab from the differential shear of its two faces, eq. 5.82-5.85.
 
@@ -140,10 +148,9 @@ def shear_twist_props(w_radps, s1_m, s2_m, mu0, gc, p: UnitParams):
     m = p.fluid.slope_m
     aw = abs(w_radps)
     # eq. 5.83, 5.84: moment per unit length (tau2 - tau1) l t/2, lever (r - r_slot)
-    diff = stress_moment(aw, s2_m, mu0, gc, m, p.r_slot_m, p.r_out_m, p.r_slot_m, 1) - stress_moment(
-        aw, s1_m, mu0, gc, m, p.r_slot_m, p.r_out_m, p.r_slot_m, 1
-    )
-    return diff * p.tab_width_m * 0.5 * p.plate_thickness_m / torsional_rigidity(p)  # eq. 5.85
+    diff = (face_moments(aw, s2_m, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m)[2]
+            - face_moments(aw, s1_m, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m)[2])
+    return twist_from_moments(diff, p)
 
 
 @numba.njit(cache=True)
@@ -210,12 +217,22 @@ def axial_force_props(w_radps, xi, twist_rad, mu0, gc, p_bulk_Pa, p: UnitParams)
     critical shear rate ``gc`` [1/s] at the core temperature given."""
     m = p.fluid.slope_m
     u = abs(w_radps) * p.r_out_m
-    l = p.tab_width_m
-    b = p.r_out_m - p.r_slot_m
     s1 = p.gap_m * (1.0 + xi)
     s2 = p.gap_m * (1.0 - xi)
     mu1 = mu0 * shear_factor(u / s1, gc, m)  # eq. 5.4 at the film's shear rate U/h
     mu2 = mu0 * shear_factor(u / s2, gc, m)
+    return axial_force_films(w_radps, xi, twist_rad, mu1, mu2, p_bulk_Pa, p)
+
+
+@numba.njit(cache=True)
+def axial_force_films(w_radps, xi, twist_rad, mu1, mu2, p_bulk_Pa, p: UnitParams):
+    """:func:`axial_force` with the viscosities of the side-1 and side-2 films given
+    (``mu1``, ``mu2`` [Pa s]: eq. 5.4 at the films' shear rate ``U / h``, ``U = |w| r_out``)."""
+    u = abs(w_radps) * p.r_out_m
+    l = p.tab_width_m
+    b = p.r_out_m - p.r_slot_m
+    s1 = p.gap_m * (1.0 + xi)
+    s2 = p.gap_m * (1.0 - xi)
     delta = p.edge_height_m + l * twist_rad
     half = 0.5 * delta
     s_min = min(s1, s2)

@@ -125,8 +125,6 @@ class UnitParams(NamedTuple):
         Surrounding air temperature [K].
     contact_film_m : float
         Film left at the leading edge when a tab touches the outer plate [m].
-    hump_exit_speed_radps, hump_exit_pressure_Pa : float
-        The hump mode ends once |dw| and the bulk pressure are both below these [rad/s], [Pa].
     coulomb_smoothing_radps : float
         Width of the tanh sign of the Coulomb torque about dw = 0 [rad/s].
     adiabatic_heat_capacity_JpK : float
@@ -174,8 +172,6 @@ class UnitParams(NamedTuple):
     vapour_pressure_Pa: float
     ambient_K: float
     contact_film_m: float
-    hump_exit_speed_radps: float
-    hump_exit_pressure_Pa: float
     coulomb_smoothing_radps: float
     adiabatic_heat_capacity_JpK: float
     linear_expansion: bool
@@ -240,8 +236,6 @@ def make_unit(
     vapour_pressure_Pa: float = 0.0,
     ambient_K: float = T_NOMINAL_K,
     contact_film_m: float = 1.0e-6,
-    hump_exit_speed_radps: float = 0.5,
-    hump_exit_pressure_Pa: float = 5.0e5,
     coulomb_smoothing_radps: float = 0.05,
     max_temp_K: float = DEFAULT_MAX_TEMP_K,
     max_pressure_Pa: float = DEFAULT_MAX_PRESSURE_PA,
@@ -312,8 +306,6 @@ def make_unit(
         coulomb_friction=coulomb_friction,
         hub_outer_diameter_m=hub_outer_diameter_m,
         steel_linear_expansion_1pK=steel_linear_expansion_1pK,
-        hump_exit_speed_radps=hump_exit_speed_radps,
-        hump_exit_pressure_Pa=hump_exit_pressure_Pa,
         ambient_K=ambient_K,
         vapour_pressure_Pa=vapour_pressure_Pa,
     ).items():
@@ -394,8 +386,6 @@ def make_unit(
         vapour_pressure_Pa=float(vapour_pressure_Pa),
         ambient_K=float(ambient_K),
         contact_film_m=float(contact_film_m),
-        hump_exit_speed_radps=float(hump_exit_speed_radps),
-        hump_exit_pressure_Pa=float(hump_exit_pressure_Pa),
         coulomb_smoothing_radps=float(coulomb_smoothing_radps),
         adiabatic_heat_capacity_JpK=float(core_c + housing_c if adiabatic_drum else core_c),  # eq. 5.20
         linear_expansion=bool(linear_expansion),

@@ -12,10 +12,15 @@ torque ``T = 2 pi K_p int tau(gamma) r^2 dr`` (eq. 5.6, 5.11).
   which is eq. 5.10 for m = 0.  Reading of the garbled 5.15-5.17: the constant
   ``K_s = 2 pi K_p rho nu_T gc^(-m) S^(-(1+m)) (r_out^(4+m) - r_in^(4+m)) / (4+m)`` and
   ``T = K_s w^(1+m)`` (eq. 5.16).
-* Tung-Linden, eq. 5.4 ``nu = nu_T (1 + gamma / gc)^m``: no closed form; integrated by
-  8-point Gauss-Legendre quadrature (the integrand is smooth; relative error < 1e-9
-  against adaptive quadrature).  Unlike eq. 5.5 it has a finite slope at w = 0, which
-  the driveline integrators need.
+* Tung-Linden, eq. 5.4 ``nu = nu_T (1 + gamma / gc)^m``: the thesis integrates it
+  numerically; it has a closed form.  With ``z = w / (S gc)`` and ``t = z r`` (``t`` is
+  ``gamma / gc`` at radius r), ``int tau(gamma) r^2 dr = mu0 gc z^-3 [Phi_3(t)]`` with
+  ``Phi_k(t) = int_0^t (1 + s)^m s^k ds``, and ``Phi_k`` is a sum of powers of ``1 + t``
+  (binomial expansion of ``s^k = ((1 + s) - 1)^k``): :func:`tl_primitives`.  Below
+  ``t = 0.25`` the binomial series of ``(1 + s)^m`` is summed instead (the closed form
+  cancels there).  Relative error below 1e-11 against adaptive quadrature, with a
+  logarithm and an exponential per radius instead of eight powers per face.
+  Unlike eq. 5.5 it has a finite slope at w = 0, which the driveline integrators need.
 
 A plate pack of ``N`` inner plates with an inner plate displaced axially by ``xi S``
 (non-dimensional position ``xi`` in (-1, 1), fig. 5.9) has the gaps
@@ -36,13 +41,7 @@ from awdcli.visco.params import (
     SHEAR_LAW_POWER,
     UnitParams,
 )
-from awdcli.visco.rheology import critical_shear_rate, density, nu_zero_shear, shear_factor
-
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
-GL_NODES = np.ascontiguousarray(_GL_X)
-"""Gauss-Legendre nodes on [-1, 1] (8 points)."""
-GL_WEIGHTS = np.ascontiguousarray(_GL_W)
-"""Gauss-Legendre weights (8 points)."""
+from awdcli.visco.rheology import critical_shear_rate, density, nu_zero_shear
 
 
 @numba.njit(cache=True)
@@ -91,6 +90,8 @@ def torque_power_law(w_radps, gap_m, rho, nu_T, gc, m, r_in_m, r_out_m, area_fac
     return math.copysign(k_s * abs(w_radps) ** (1.0 + m), w_radps)
 
 
+
+
 @numba.njit(cache=True)
 def fluid_state(temp_K, f):
     """Zero-shear dynamic viscosity [Pa s] and critical shear rate [1/s] at ``temp_K`` [K].
@@ -101,35 +102,140 @@ def fluid_state(temp_K, f):
     return density(temp_K, f) * nu_zero_shear(temp_K, f), critical_shear_rate(temp_K, f)
 
 
-@numba.njit(cache=True)
-def stress_moment(aw_radps, gap_m, mu0_Pas, gc, m, r_a_m, r_b_m, r_ref_m, power):
-    """Radial moment of the Tung-Linden shear stress over ``r_a <= r <= r_b``.
+T_SERIES = 0.25
+"""Below this ``t = gamma / gc`` the Tung-Linden integrals are summed as a series [-]."""
+N_SERIES = 28
+"""Terms of that series (``0.25^28``: below the double precision)."""
 
-    ``int tau(aw r / S) (r - r_ref)^power dr`` with ``tau = mu0 (1 + gamma/gc)^m gamma``
-    (eq. 5.4, 5.7, 5.8), by 8-point Gauss-Legendre quadrature.  ``aw_radps`` relative speed
-    magnitude [rad/s], ``gap_m`` S [m], ``mu0_Pas`` zero-shear dynamic viscosity [Pa s],
-    ``gc`` critical shear rate [1/s], ``m`` slope [-], radii [m], ``power`` integer >= 0.
-    Returns [Pa m^(power+1)]: with ``r_ref = 0``, ``power = 2`` the torque integral of eq.
-    5.6; with ``r_ref = r_slot``, ``power = 1`` the tab twisting integral of eq. 5.85.
+
+@numba.njit(cache=True)
+def tl_primitives(t, m):
+    """``Phi_1, Phi_2, Phi_3`` of ``t`` and ``(1 + t)^m``, with
+    ``Phi_k(t) = int_0^t (1 + s)^m s^k ds`` (the Tung-Linden integrals, eq. 5.4).
+
+    ``t`` >= 0 [-] (``gamma / gc``), ``m`` the slope, -1 < m <= 0 [-].  With ``u = 1 + t``
+    and ``E_i = (u^(m+1+i) - 1) / (m + 1 + i)``: ``Phi_1 = E_1 - E_0``,
+    ``Phi_2 = E_2 - 2 E_1 + E_0``, ``Phi_3 = E_3 - 3 E_2 + 3 E_1 - E_0``; below
+    :data:`T_SERIES` the series ``Phi_k = sum_j c_j t^(j+k+1) / (j+k+1)`` with the binomial
+    coefficients ``c_j`` of ``(1 + s)^m``.
     """
-    half = 0.5 * (r_b_m - r_a_m)
-    mid = 0.5 * (r_b_m + r_a_m)
+    if t < T_SERIES:
+        c = 1.0
+        tj = 1.0  # t^j
+        f = 0.0
+        p1 = 0.0
+        p2 = 0.0
+        p3 = 0.0
+        for j in range(N_SERIES):
+            a = c * tj
+            f += a
+            p1 += a / (j + 2.0)
+            p2 += a / (j + 3.0)
+            p3 += a / (j + 4.0)
+            c *= (m - j) / (j + 1.0)
+            tj *= t
+        t2 = t * t
+        return p1 * t2, p2 * t2 * t, p3 * t2 * t2, f
+    u = 1.0 + t
+    m1 = m + 1.0
+    e0 = math.expm1(m1 * math.log1p(t)) / m1
+    a = 1.0 + m1 * e0  # u^(m+1)
+    au = a * u
+    e1 = (au - 1.0) / (m1 + 1.0)
+    e2 = (au * u - 1.0) / (m1 + 2.0)
+    e3 = (au * u * u - 1.0) / (m1 + 3.0)
+    return e1 - e0, e2 - 2.0 * e1 + e0, e3 - 3.0 * e2 + 3.0 * e1 - e0, a / u
+
+
+@numba.njit(cache=True)
+def _torque_series(z, m, r_a, r_b):
+    """``sum_j c_j z^j (r_b^(j+4) - r_a^(j+4)) / (j+4)`` and the same with the factor
+    ``(j + 1)``: the torque moment over ``mu0 gc z`` and its slope over ``mu0 / S`` for
+    ``z r_b`` < :data:`T_SERIES` (no division by a small ``z``)."""
+    c = 1.0
+    zj = 1.0
+    pa = r_a ** 4
+    pb = r_b ** 4
     acc = 0.0
-    for i in range(GL_NODES.size):
-        r = mid + half * GL_NODES[i]
-        gamma = aw_radps * r / gap_m  # eq. 5.8
-        tau = mu0_Pas * shear_factor(gamma, gc, m) * gamma  # eq. 5.4, 5.7
-        acc += GL_WEIGHTS[i] * tau * (r - r_ref_m) ** power
-    return half * acc
+    dacc = 0.0
+    for j in range(N_SERIES):
+        term = c * zj * (pb - pa) / (j + 4.0)
+        acc += term
+        dacc += (j + 1.0) * term
+        c *= (m - j) / (j + 1.0)
+        zj *= z
+        pa *= r_a
+        pb *= r_b
+    return acc, dacc
+
+
+@numba.njit(cache=True)
+def _twist_series(z, m, r_s, r_o):
+    """``sum_j c_j z^j int_{r_s}^{r_o} r^(j+1) (r - r_s) dr``: the twist moment over
+    ``mu0 gc z`` for ``z r_o`` < :data:`T_SERIES`."""
+    c = 1.0
+    zj = 1.0
+    so2 = r_o * r_o
+    ss2 = r_s * r_s
+    acc = 0.0
+    for j in range(N_SERIES):
+        acc += c * zj * ((so2 * r_o - ss2 * r_s) / (j + 3.0) - r_s * (so2 - ss2) / (j + 2.0))
+        c *= (m - j) / (j + 1.0)
+        zj *= z
+        so2 *= r_o
+        ss2 *= r_s
+    return acc
+
+
+@numba.njit(cache=True)
+def face_moments(aw_radps, gap_m, mu0_Pas, gc, m, r_in_m, r_slot_m, r_out_m):
+    """The Tung-Linden integrals of one face (eq. 5.4, 5.6-5.8, 5.83-5.85).
+
+    ``aw_radps`` relative speed magnitude [rad/s], ``gap_m`` S [m], ``mu0_Pas`` zero-shear
+    dynamic viscosity [Pa s], ``gc`` critical shear rate [1/s], ``m`` slope [-], radii [m].
+
+    Returns
+    -------
+    torque : float
+        ``int_{r_in}^{r_out} tau r^2 dr`` [Pa m^3] (eq. 5.6 over ``2 pi K_p``).
+    slope : float
+        Its derivative d/d|w| [Pa m^3 s].
+    twist : float
+        ``int_{r_slot}^{r_out} tau (r - r_slot) dr`` [Pa m^2] (eq. 5.83-5.85).
+    factor_out : float
+        The shear factor ``(1 + gamma/gc)^m`` at ``r_out`` [-] (the film of eq. 5.56).
+    """
+    if aw_radps == 0.0:
+        return 0.0, mu0_Pas * (r_out_m**4 - r_in_m**4) / (4.0 * gap_m), 0.0, 1.0
+    z = aw_radps / (gap_m * gc)  # t = z r = gamma / gc, eq. 5.8
+    t_out = z * r_out_m
+    if t_out < T_SERIES:
+        acc, dacc = _torque_series(z, m, r_in_m, r_out_m)
+        tw = _twist_series(z, m, r_slot_m, r_out_m)
+        f_out = tl_primitives(t_out, m)[3]
+        return mu0_Pas * gc * z * acc, mu0_Pas / gap_m * dacc, mu0_Pas * gc * z * tw, f_out
+    t_in = z * r_in_m
+    t_s = z * r_slot_m
+    o1, o2, o3, f_out = tl_primitives(t_out, m)
+    _, _, i3, f_in = tl_primitives(t_in, m)
+    s1, s2, _, _ = tl_primitives(t_s, m)
+    z2 = z * z
+    d3 = o3 - i3
+    torque = mu0_Pas * gc * d3 / (z2 * z)
+    bracket = t_out**4 * f_out - t_in**4 * f_in - 3.0 * d3
+    slope = mu0_Pas / gap_m * bracket / (z2 * z2)
+    twist = mu0_Pas * gc * ((o2 - s2) / z2 - r_slot_m * (o1 - s1) / z)
+    return torque, slope, twist, f_out
+
 
 
 @numba.njit(cache=True)
 def torque_tung_linden(w_radps, gap_m, rho, nu_T, gc, m, r_in_m, r_out_m, area_factor):
-    """Non-Newtonian torque of one shear surface with eq. 5.4, by quadrature of eq. 5.13.
+    """Non-Newtonian torque of one shear surface with eq. 5.4, eq. 5.13 in closed form.
 
     Parameters as :func:`torque_power_law`.  Returns the torque [N m], sign of ``w_radps``.
     """
-    moment = stress_moment(abs(w_radps), gap_m, rho * nu_T, gc, m, r_in_m, r_out_m, 0.0, 2)
+    moment = face_moments(abs(w_radps), gap_m, rho * nu_T, gc, m, r_in_m, r_in_m, r_out_m)[0]
     return math.copysign(2.0 * math.pi * area_factor * moment, w_radps)  # eq. 5.6, 5.11
 
 
@@ -207,27 +313,6 @@ def pack_torque_props(w_radps, xi, rho, nu_T, gc, p: UnitParams):
 
 
 @numba.njit(cache=True)
-def _tung_linden_moment_slope(aw_radps, gap_m, mu0_Pas, gc, m, r_in_m, r_out_m):
-    """The torque moment ``int tau(|w| r / S) r^2 dr`` of eq. 5.6 with eq. 5.4 [Pa m^3] (as
-    :func:`stress_moment` with ``r_ref = 0``, ``power = 2``, on the same nodes) and its
-    derivative ``d/d|w|`` [Pa m^3 s], with
-    ``d tau / d gamma = mu0 (1 + gamma/gc)^m (1 + m gamma / (gc + gamma))``."""
-    half = 0.5 * (r_out_m - r_in_m)
-    mid = 0.5 * (r_out_m + r_in_m)
-    acc = 0.0
-    dacc = 0.0
-    for i in range(GL_NODES.size):
-        r = mid + half * GL_NODES[i]
-        gamma = aw_radps * r / gap_m  # eq. 5.8
-        sf = shear_factor(gamma, gc, m)
-        tau = mu0_Pas * sf * gamma  # eq. 5.4, 5.7
-        acc += GL_WEIGHTS[i] * tau * r ** 2
-        dtau = mu0_Pas * sf * (1.0 + m * gamma / (gc + gamma))
-        dacc += GL_WEIGHTS[i] * dtau * (r / gap_m) * r * r
-    return half * acc, half * dacc
-
-
-@numba.njit(cache=True)
 def face_torque_slope_props(w_radps, gap_m, rho, nu_T, gc, p: UnitParams):
     """:func:`face_torque_props` [N m] and its derivative d/dw [N m s/rad] (>= 0; for the
     power law of eq. 5.15 infinite at w = 0 when m < 0)."""
@@ -246,8 +331,8 @@ def face_torque_slope_props(w_radps, gap_m, rho, nu_T, gc, p: UnitParams):
             return t, torque_power_law(1.0, gap_m, rho, nu_T, gc, f.slope_m, p.r_in_m, p.r_out_m,
                                        p.area_factor)
         return t, (1.0 + f.slope_m) * abs(t) / aw
-    moment, slope = _tung_linden_moment_slope(abs(w_radps), gap_m, rho * nu_T, gc, f.slope_m,
-                                              p.r_in_m, p.r_out_m)
+    moment, slope, _, _ = face_moments(abs(w_radps), gap_m, rho * nu_T, gc, f.slope_m, p.r_in_m,
+                                       p.r_slot_m, p.r_out_m)
     k = 2.0 * math.pi * p.area_factor
     return math.copysign(k * moment, w_radps), k * slope  # eq. 5.6, 5.11
 

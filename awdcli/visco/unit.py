@@ -16,11 +16,12 @@ Interface (stable)
 ``update_mode(dw_radps, x_unit, params) -> bool``
     numba kernel to call after every accepted step (fixed-step loops) or at events: it
     switches the discrete hump mode ``x_unit[X_MODE]`` (shear -> hump when the inner
-    plates touch the outer plates under a positive axial force; hump -> shear once
-    ``|dw|`` and the bulk pressure are below ``hump_exit_speed_radps`` and
-    ``hump_exit_pressure_Pa``: the hysteresis of section 5.4.4, "once Coulomb friction
-    comes into effect, the plates are irrevocably in the STA mode").  Returns True when
-    the mode changed.  ``d x[X_MODE]/dt`` is always 0.
+    plates touch the outer plates under an axial force towards the stop; hump -> shear when
+    the contact force, solved with the Coulomb twist it causes (eq. 5.88), is no longer
+    positive, i.e. the plates separate: section 5.4.4, "once Coulomb friction comes into
+    effect, the plates are irrevocably in the STA mode, even if the twisting moment due to
+    viscous shear torque reduces").  Returns True when the mode changed.
+    ``d x[X_MODE]/dt`` is always 0.
 ``initial_state(params, temp_K) -> ndarray``
     State at rest with core and housing at ``temp_K`` [K].
 Model levels (``params.model``): ``MODEL_NEWTONIAN``, ``MODEL_ISOTHERMAL``,
@@ -64,19 +65,20 @@ import numba
 import numpy as np
 
 from awdcli.visco.hump import (
-    axial_force_props,
+    axial_force_films,
     coulomb_torque,
     coulomb_twist,
-    shear_twist_props,
+    twist_from_moments,
     xi_stop,
 )
 from awdcli.visco.params import (
     MODEL_ADIABATIC,
     MODEL_FULL,
+    SHEAR_LAW_POWER,
     UnitParams,
 )
 from awdcli.visco.pressure import bulk_state, free_void_fraction
-from awdcli.visco.shear import fluid_props, pack_torque_props, pack_torque_slope_props
+from awdcli.visco.shear import face_moments, fluid_props, pack_torque_props, pack_torque_slope_props
 
 X_CORE_K = 0
 X_HOUSING_K = 1
@@ -131,25 +133,60 @@ def _hump_forces(dw, xi, temp_K, p_bulk, mode, p):
     squeeze-film damping [N s/m] at slip ``dw`` [rad/s], position ``xi`` [-], core
     temperature ``temp_K`` [K] and bulk pressure ``p_bulk`` [Pa]."""
     rho, nu_T, gc = fluid_props(temp_K, p)
-    return _hump_forces_props(dw, xi, rho * nu_T, gc, p_bulk, mode, p)
+    _, _, twist_s, f1, f2 = _full_faces(dw, xi, rho, nu_T, gc, p)
+    return _hump_forces_faces(dw, xi, rho * nu_T, gc, p_bulk, mode, twist_s, f1, f2, p)
 
 
 @numba.njit(cache=True)
-def _hump_forces_props(dw, xi, mu0, gc, p_bulk, mode, p):
-    """:func:`_hump_forces` with the zero-shear dynamic viscosity ``mu0`` [Pa s] and the
-    critical shear rate ``gc`` [1/s] at the core temperature given."""
+def _full_faces(dw, xi, rho, nu_T, gc, p):
+    """What the full level needs of the two faces' Tung-Linden integrals, each face's
+    integrals computed once (:func:`awdcli.visco.shear.face_moments`): the viscous pack torque
+    [N m] with its slope d/d(dw) [N m s/rad] (as :func:`awdcli.visco.shear.pack_torque_slope_props`),
+    the tab twist from the differential shear [rad] (eq. 5.82-5.85) and the shear factors of
+    the side-1 and side-2 films at ``r_out`` [-] (eq. 5.4 at ``U / h``)."""
+    mu0 = rho * nu_T
+    aw = abs(dw)
+    m = p.fluid.slope_m
     s1 = p.gap_m * (1.0 + xi)
     s2 = p.gap_m * (1.0 - xi)
-    twist_s = shear_twist_props(dw, s1, s2, mu0, gc, p)
+    m1, d1, w1, f1 = face_moments(aw, s1, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m)
+    if s2 == s1:
+        m2, d2, w2, f2 = m1, d1, w1, f1
+    else:
+        m2, d2, w2, f2 = face_moments(aw, s2, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m)
+    twist_s = twist_from_moments(w2 - w1, p)  # eq. 5.83-5.85
+    if p.shear_law == SHEAR_LAW_POWER:
+        t_visc, slope = pack_torque_slope_props(dw, xi, rho, nu_T, gc, p)
+    else:
+        k = 2.0 * math.pi * p.area_factor
+        t_visc = p.n_inner * (math.copysign(k * m1, dw) + math.copysign(k * m2, dw))  # eq. 5.6, 5.11
+        slope = p.n_inner * (k * d1 + k * d2)
+    return t_visc, slope, twist_s, f1, f2
+
+
+@numba.njit(cache=True)
+def _hump_forces_faces(dw, xi, mu0, gc, p_bulk, mode, twist_s, f1, f2, p):
+    """:func:`_hump_forces` with the zero-shear dynamic viscosity ``mu0`` [Pa s], the
+    critical shear rate ``gc`` [1/s], the shear twist [rad] and the films' shear factors of
+    :func:`_full_faces` given."""
+    mu1 = mu0 * f1
+    mu2 = mu0 * f2
     twist = twist_s
-    force, damping, _ = axial_force_props(dw, xi, twist, mu0, gc, p_bulk, p)
+    force, damping, _ = axial_force_films(dw, xi, twist, mu1, mu2, p_bulk, p)
     contact = 0.0
     if mode == MODE_HUMP:
-        # contact force and Coulomb twist reinforce each other: fixed point (eq. 5.88)
+        # contact force and Coulomb twist reinforce each other: fixed point (eq. 5.88), four
+        # iterations at most; once an iteration returns the contact force it started from,
+        # the later ones would repeat it (on the stop the leading edge rests on the contact
+        # film, the wedge no longer depends on the twist, and this is the first iteration)
+        contact = max(force, 0.0)
         for _ in range(4):
-            contact = max(force, 0.0)
             twist = twist_s + coulomb_twist(contact, p)
-            force, damping, _ = axial_force_props(dw, xi, twist, mu0, gc, p_bulk, p)
+            force, damping, _ = axial_force_films(dw, xi, twist, mu1, mu2, p_bulk, p)
+            c_new = max(force, 0.0)
+            if c_new == contact:
+                break
+            contact = c_new
         contact = max(force, 0.0)
     return twist, contact, force, damping
 
@@ -180,8 +217,11 @@ def unit_torque_slope_state(dw_radps, core_K, plate, mode, params: UnitParams, r
         if imode == MODE_HUMP:
             xi = stop if xi >= 0.0 else -stop
             p_bulk, _, _, _ = bulk_state(core_K, p)
-            _, contact, _, _ = _hump_forces_props(dw_radps, xi, rho * nu_T, gc, p_bulk, imode, p)
+            t_visc, slope, twist_s, f1, f2 = _full_faces(dw_radps, xi, rho, nu_T, gc, p)
+            _, contact, _, _ = _hump_forces_faces(dw_radps, xi, rho * nu_T, gc, p_bulk, imode,
+                                                  twist_s, f1, f2, p)
             t_coul = coulomb_torque(contact, p) * math.tanh(dw_radps / p.coulomb_smoothing_radps)
+            return t_visc + t_coul, slope
     t_visc, slope = pack_torque_slope_props(dw_radps, xi, rho, nu_T, gc, p)
     return t_visc + t_coul, slope
 
@@ -230,8 +270,9 @@ def unit_rhs_props(dw_radps, x_unit, params: UnitParams, rho, nu_T, gc, out_dx, 
         xi = min(max(x_unit[X_PLATE], -stop), stop)
         if mode == MODE_HUMP:
             xi = stop if xi >= 0.0 else -stop
-        twist, contact, force, damping = _hump_forces_props(dw_radps, xi, rho * nu_T, gc, p_bulk,
-                                                            mode, p)
+        t_visc, _, twist_s, f1, f2 = _full_faces(dw_radps, xi, rho, nu_T, gc, p)
+        twist, contact, force, damping = _hump_forces_faces(dw_radps, xi, rho * nu_T, gc, p_bulk,
+                                                            mode, twist_s, f1, f2, p)
         force_plate = p.n_tabs * force
         if mode == MODE_HUMP:
             t_coul = coulomb_torque(contact, p) * math.tanh(dw_radps / p.coulomb_smoothing_radps)
@@ -240,7 +281,8 @@ def unit_rhs_props(dw_radps, x_unit, params: UnitParams, rho, nu_T, gc, out_dx, 
             if (xi >= stop and v > 0.0) or (xi <= -stop and v < 0.0):
                 v = 0.0
             out_dx[X_PLATE] = v
-    t_visc = pack_torque_props(dw_radps, xi, rho, nu_T, gc, p)
+    else:
+        t_visc = pack_torque_props(dw_radps, xi, rho, nu_T, gc, p)
     torque = t_visc + t_coul
     heat = torque * dw_radps  # eq. 5.18, 5.59
     out_dx[X_WORK_J] = heat
@@ -308,7 +350,12 @@ def update_mode(dw_radps, x_unit, params: UnitParams):
         elif xi < -stop:
             x_unit[X_PLATE] = -stop
         return False
-    if abs(dw_radps) < p.hump_exit_speed_radps and p_bulk < p.hump_exit_pressure_Pa:
+    # hump: the plates stay in contact while the contact force, with the Coulomb twist it
+    # causes, pushes them onto the stop (eq. 5.86-5.88); they separate when it no longer
+    # does (at dw = 0 or when the force reverses)
+    xs = stop if x_unit[X_PLATE] >= 0.0 else -stop
+    _, _, force, _ = _hump_forces(dw_radps, xs, tc, p_bulk, MODE_HUMP, p)
+    if not force * xs > 0.0:
         x_unit[X_MODE] = MODE_SHEAR
         return True
     return False

@@ -141,14 +141,14 @@ def spin_substeps(dd, P, dt):
 @numba.njit(cache=True, inline="always")
 def _log_event(log, n_log, t, flags, dd):
     """Append ``(t, flags, gear, clutch locked)`` to the event log if it has room; the new
-    count."""
+    count (it goes on counting beyond the log's rows, so the caller can report the events
+    that were not recorded)."""
     if n_log < log.shape[0]:
         log[n_log, 0] = t
         log[n_log, 1] = flags
         log[n_log, 2] = dd[DD_DT_GEAR]
         log[n_log, 3] = dd[DD_CLUTCH_LOCKED]
-        n_log += 1
-    return n_log
+    return n_log + 1
 
 
 @numba.njit(cache=True, inline="always")

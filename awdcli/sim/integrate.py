@@ -105,8 +105,11 @@ def integrate_rk4(model, x0, dd0, duration_s: float, step_s: float, output_step_
             CH_rec[n_rec] = sample(t_end, x, dd, P, model.n_ch)
             n_rec += 1
     events = []
-    for j in range(n_log):
+    for j in range(min(n_log, MAX_LOG)):
         events.extend(describe_flags(log[j, 0], int(log[j, 1]), log[j, 2], log[j, 3]))
+    if n_log > MAX_LOG:
+        events.append({"time_s": float(log[MAX_LOG - 1, 0]), "kind": "event_log",
+                       "detail": f"log full: the {n_log - MAX_LOG} later mode switches are not listed"})
     return T_rec[:n_rec].copy(), CH_rec[:n_rec].copy(), events, t_end, n_rhs
 
 

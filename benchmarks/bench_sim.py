@@ -6,9 +6,16 @@ with solve_ivp, and prints simulated time / wall time.  The first run of each la
 compiles (numba caches the result), so every case is run once untimed first.
 
 Measured on the current model (30 s on clay, kernels at LLVM level 1, 2-core development
-machine, whose speed drifts by up to 30 % within minutes): rk4 12.9-13.6x for the open,
-locked, static-split, FWD and RWD families, 10.2x O-SS-O, 10.0x O-SC-O and 7.95x O-VC-O (in
-the hump mode 58 % of the run) in one run of every family; about 20 us per right-hand side
+machine, whose speed drifts by up to 30 % within minutes): in interleaved runs against the
+version with the 8-point quadrature of the shear integrals and the hump's four fixed-point
+iterations (docs/visco.md), O-VC-O 9.9-10.2x against 7.7-7.9x (2.93-3.04 s against
+3.78-3.92 s, -22 to -25 %; in the hump mode 58 % of the run), O-SS-O 10.4-10.9x against
+9.0-9.2x, O-SC-O 10.2-10.5x against 9.7-10.2x, O-O-O 12.5-12.9x against 12.3-12.5x (no
+unit, unchanged); in one run of every family at a slower moment of the machine 11.0-12.1x
+for the open, locked, static-split, FWD and RWD families and 8.4-10.0x for the three
+visco-lock families.  Before that: rk4 12.9-13.6x for the open,
+locked, static-split, FWD and RWD families, 10.2x O-SS-O, 10.0x O-SC-O and 7.95x O-VC-O
+in one run of every family; about 20 us per right-hand side
 without a visco-lock unit, 4 per 1 ms step plus the low-speed sub-steps of the launch, and
 about 30 us with one (each unit adds its rheology, bulk pressure, plate drift and edge contact
 of eq. 5.58, and the massless coordinate's Newton iterations, median 5 torque evaluations

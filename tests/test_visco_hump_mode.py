@@ -67,7 +67,7 @@ def _run(method, step_s=None):
         solver["step_s"] = step_s
     return run_case(load_case({
         "vehicle": "defender110", "soil": "clay", "layout": "O-VC-O",
-        "manoeuvre": {"type": "acceleration", "duration_s": 20.0}, "solver": solver,
+        "manoeuvre": {"type": "acceleration", "duration_s": 17.5}, "solver": solver,
     }))
 
 

@@ -173,7 +173,7 @@ def test_tung_linden_closed_form_against_adaptive_quadrature(w, m):
     (``t(r_out) = 0.25``), from the Newtonian range to far above ``gc``."""
     from awdcli.visco.shear import face_moments
 
-    torque, slope, twist, f_out = face_moments(w, _S, _MU0, _GC, m, _RI, _RS, _RO)
+    torque, slope, twist, f_out = face_moments(w, _S, _MU0, _GC, m, _RI, _RS, _RO, True)
     ref = _reference_moments(w, m)
     assert torque == pytest.approx(ref[0], rel=1e-10)
     assert slope == pytest.approx(ref[1], rel=1e-10)
@@ -202,6 +202,6 @@ def test_tung_linden_primitives_hand_values_and_continuity():
 def test_tung_linden_at_rest_is_the_newtonian_slope():
     from awdcli.visco.shear import face_moments
 
-    torque, slope, twist, f_out = face_moments(0.0, _S, _MU0, _GC, -0.5, _RI, _RS, _RO)
+    torque, slope, twist, f_out = face_moments(0.0, _S, _MU0, _GC, -0.5, _RI, _RS, _RO, True)
     assert (torque, twist, f_out) == (0.0, 0.0, 1.0)
     assert slope == pytest.approx(_MU0 * (_RO**4 - _RI**4) / (4 * _S), rel=1e-14)

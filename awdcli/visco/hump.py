@@ -148,8 +148,8 @@ def shear_twist_props(w_radps, s1_m, s2_m, mu0, gc, p: UnitParams):
     m = p.fluid.slope_m
     aw = abs(w_radps)
     # eq. 5.83, 5.84: moment per unit length (tau2 - tau1) l t/2, lever (r - r_slot)
-    diff = (face_moments(aw, s2_m, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m)[2]
-            - face_moments(aw, s1_m, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m)[2])
+    diff = (face_moments(aw, s2_m, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m, True)[2]
+            - face_moments(aw, s1_m, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m, True)[2])
     return twist_from_moments(diff, p)
 
 

@@ -90,8 +90,6 @@ def torque_power_law(w_radps, gap_m, rho, nu_T, gc, m, r_in_m, r_out_m, area_fac
     return math.copysign(k_s * abs(w_radps) ** (1.0 + m), w_radps)
 
 
-
-
 @numba.njit(cache=True)
 def fluid_state(temp_K, f):
     """Zero-shear dynamic viscosity [Pa s] and critical shear rate [1/s] at ``temp_K`` [K].
@@ -188,11 +186,12 @@ def _twist_series(z, m, r_s, r_o):
 
 
 @numba.njit(cache=True)
-def face_moments(aw_radps, gap_m, mu0_Pas, gc, m, r_in_m, r_slot_m, r_out_m):
+def face_moments(aw_radps, gap_m, mu0_Pas, gc, m, r_in_m, r_slot_m, r_out_m, with_twist):
     """The Tung-Linden integrals of one face (eq. 5.4, 5.6-5.8, 5.83-5.85).
 
     ``aw_radps`` relative speed magnitude [rad/s], ``gap_m`` S [m], ``mu0_Pas`` zero-shear
-    dynamic viscosity [Pa s], ``gc`` critical shear rate [1/s], ``m`` slope [-], radii [m].
+    dynamic viscosity [Pa s], ``gc`` critical shear rate [1/s], ``m`` slope [-], radii [m];
+    the twist integral only ``with_twist`` (0 otherwise).
 
     Returns
     -------
@@ -211,22 +210,22 @@ def face_moments(aw_radps, gap_m, mu0_Pas, gc, m, r_in_m, r_slot_m, r_out_m):
     t_out = z * r_out_m
     if t_out < T_SERIES:
         acc, dacc = _torque_series(z, m, r_in_m, r_out_m)
-        tw = _twist_series(z, m, r_slot_m, r_out_m)
+        tw = _twist_series(z, m, r_slot_m, r_out_m) if with_twist else 0.0
         f_out = tl_primitives(t_out, m)[3]
         return mu0_Pas * gc * z * acc, mu0_Pas / gap_m * dacc, mu0_Pas * gc * z * tw, f_out
     t_in = z * r_in_m
-    t_s = z * r_slot_m
     o1, o2, o3, f_out = tl_primitives(t_out, m)
     _, _, i3, f_in = tl_primitives(t_in, m)
-    s1, s2, _, _ = tl_primitives(t_s, m)
     z2 = z * z
     d3 = o3 - i3
     torque = mu0_Pas * gc * d3 / (z2 * z)
     bracket = t_out**4 * f_out - t_in**4 * f_in - 3.0 * d3
     slope = mu0_Pas / gap_m * bracket / (z2 * z2)
-    twist = mu0_Pas * gc * ((o2 - s2) / z2 - r_slot_m * (o1 - s1) / z)
+    twist = 0.0
+    if with_twist:
+        s1, s2, _, _ = tl_primitives(z * r_slot_m, m)
+        twist = mu0_Pas * gc * ((o2 - s2) / z2 - r_slot_m * (o1 - s1) / z)
     return torque, slope, twist, f_out
-
 
 
 @numba.njit(cache=True)
@@ -235,7 +234,7 @@ def torque_tung_linden(w_radps, gap_m, rho, nu_T, gc, m, r_in_m, r_out_m, area_f
 
     Parameters as :func:`torque_power_law`.  Returns the torque [N m], sign of ``w_radps``.
     """
-    moment = face_moments(abs(w_radps), gap_m, rho * nu_T, gc, m, r_in_m, r_in_m, r_out_m)[0]
+    moment = face_moments(abs(w_radps), gap_m, rho * nu_T, gc, m, r_in_m, r_in_m, r_out_m, False)[0]
     return math.copysign(2.0 * math.pi * area_factor * moment, w_radps)  # eq. 5.6, 5.11
 
 
@@ -312,6 +311,14 @@ def pack_torque_props(w_radps, xi, rho, nu_T, gc, p: UnitParams):
     return p.n_inner * (t1 + t2)
 
 
+@numba.njit(cache=True, inline="always")
+def face_torque_from_moments(w_radps, moment, slope, p: UnitParams):
+    """One face's torque [N m] (sign of ``w_radps``) and its slope d/dw [N m s/rad] from the
+    torque integral and its slope of :func:`face_moments`: ``2 pi K_p`` times them."""
+    k = 2.0 * math.pi * p.area_factor
+    return math.copysign(k * moment, w_radps), k * slope  # eq. 5.6, 5.11
+
+
 @numba.njit(cache=True)
 def face_torque_slope_props(w_radps, gap_m, rho, nu_T, gc, p: UnitParams):
     """:func:`face_torque_props` [N m] and its derivative d/dw [N m s/rad] (>= 0; for the
@@ -332,9 +339,8 @@ def face_torque_slope_props(w_radps, gap_m, rho, nu_T, gc, p: UnitParams):
                                        p.area_factor)
         return t, (1.0 + f.slope_m) * abs(t) / aw
     moment, slope, _, _ = face_moments(abs(w_radps), gap_m, rho * nu_T, gc, f.slope_m, p.r_in_m,
-                                       p.r_slot_m, p.r_out_m)
-    k = 2.0 * math.pi * p.area_factor
-    return math.copysign(k * moment, w_radps), k * slope  # eq. 5.6, 5.11
+                                       p.r_slot_m, p.r_out_m, False)
+    return face_torque_from_moments(w_radps, moment, slope, p)
 
 
 @numba.njit(cache=True)

@@ -78,7 +78,13 @@ from awdcli.visco.params import (
     UnitParams,
 )
 from awdcli.visco.pressure import bulk_state, free_void_fraction
-from awdcli.visco.shear import face_moments, fluid_props, pack_torque_props, pack_torque_slope_props
+from awdcli.visco.shear import (
+    face_moments,
+    face_torque_from_moments,
+    fluid_props,
+    pack_torque_props,
+    pack_torque_slope_props,
+)
 
 X_CORE_K = 0
 X_HOUSING_K = 1
@@ -149,18 +155,20 @@ def _full_faces(dw, xi, rho, nu_T, gc, p):
     m = p.fluid.slope_m
     s1 = p.gap_m * (1.0 + xi)
     s2 = p.gap_m * (1.0 - xi)
-    m1, d1, w1, f1 = face_moments(aw, s1, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m)
+    m1, d1, w1, f1 = face_moments(aw, s1, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m, True)
     if s2 == s1:
         m2, d2, w2, f2 = m1, d1, w1, f1
     else:
-        m2, d2, w2, f2 = face_moments(aw, s2, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m)
+        m2, d2, w2, f2 = face_moments(aw, s2, mu0, gc, m, p.r_in_m, p.r_slot_m, p.r_out_m, True)
     twist_s = twist_from_moments(w2 - w1, p)  # eq. 5.83-5.85
     if p.shear_law == SHEAR_LAW_POWER:
         t_visc, slope = pack_torque_slope_props(dw, xi, rho, nu_T, gc, p)
     else:
-        k = 2.0 * math.pi * p.area_factor
-        t_visc = p.n_inner * (math.copysign(k * m1, dw) + math.copysign(k * m2, dw))  # eq. 5.6, 5.11
-        slope = p.n_inner * (k * d1 + k * d2)
+        # as pack_torque_slope_props: the two faces' torques, N_inner times their sum
+        t1, sl1 = face_torque_from_moments(dw, m1, d1, p)
+        t2, sl2 = face_torque_from_moments(dw, m2, d2, p)
+        t_visc = p.n_inner * (t1 + t2)
+        slope = p.n_inner * (sl1 + sl2)
     return t_visc, slope, twist_s, f1, f2
 
 

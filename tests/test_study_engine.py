@@ -108,6 +108,19 @@ def test_cache_hits_and_force(tmp_path, calls):
     assert len(calls()) == 4 and res.computed == 4
 
 
+def test_changed_code_invalidates_the_cache(tmp_path, calls, monkeypatch):
+    """Results of other code (an upgrade from source, a local edit) are not reused."""
+    from awdcli.study import hashing
+
+    p = write_study(tmp_path)
+    first = run(p, tmp_path / "out").summary
+    calls.reset()
+    monkeypatch.setattr(hashing, "code_fingerprint", lambda root=hashing.PACKAGE_DIR: "other code")
+    res = run(p, tmp_path / "out")
+    assert len(calls()) == 4 and res.cached == 0 and res.computed == 4
+    assert (first["hash"] != res.summary["hash"]).all()
+
+
 def test_changed_input_file_invalidates_only_its_cases(tmp_path, calls):
     p = write_study(tmp_path)
     first = run(p, tmp_path / "out").summary

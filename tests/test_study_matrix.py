@@ -98,3 +98,29 @@ def test_product_size_and_unique_ids(matrix):
         n *= len(v)
     assert len(pts) == n
     assert len(set(case_ids(pts))) == n
+
+
+def test_code_fingerprint_follows_the_sources(tmp_path, monkeypatch):
+    """The case hash includes a fingerprint of the package's code, so results of other code
+    are not reused from a study's output folder."""
+    from awdcli.study import hashing
+
+    pkg = tmp_path / "pkg"
+    (pkg / "sub" / "__pycache__").mkdir(parents=True)
+    (pkg / "a.py").write_text("x = 1\n")
+    (pkg / "sub" / "b.py").write_text("y = 2\n")
+    (pkg / "sub" / "__pycache__" / "b.cpython-311.py").write_text("cache\n")
+    first = hashing.code_fingerprint(pkg)
+    hashing.code_fingerprint.cache_clear()
+    (pkg / "sub" / "__pycache__" / "b.cpython-311.py").write_text("other cache\n")
+    (pkg / "notes.txt").write_text("not code\n")
+    assert hashing.code_fingerprint(pkg) == first
+    hashing.code_fingerprint.cache_clear()
+    (pkg / "sub" / "b.py").write_text("y = 3\n")
+    assert hashing.code_fingerprint(pkg) != first
+    hashing.code_fingerprint.cache_clear()
+    assert len(hashing.code_fingerprint()) == 64
+    a = {"soil": "clay", "vehicle": {"mass": 2950.0}}
+    before = content_hash(a, "m:f")
+    monkeypatch.setattr(hashing, "code_fingerprint", lambda root=hashing.PACKAGE_DIR: "edited")
+    assert content_hash(a, "m:f") != before

@@ -130,9 +130,10 @@ _N_NODE_VALS = 5
 
 
 @numba.njit(cache=True)
-def _scratch(nodes):
-    """Scratch array of :func:`_soil_integrals` with room for the per-node values."""
-    return np.empty(_N_A + _N_NODE_VALS * 2 * nodes.shape[0])
+def _scratch(opts):
+    """Scratch array of :func:`_soil_integrals` with room for the per-node values of the
+    options ``opts`` (:class:`awdcli.terra.params.TerraOptions`)."""
+    return np.empty(_N_A + _N_NODE_VALS * (opts.nodes.shape[0] + opts.nodes_el.shape[0]))
 
 
 @numba.njit(cache=True)
@@ -191,7 +192,7 @@ def _contour_point(zone, t, w, th_in, th_out, rs, sin_in, zel, k, n, cb, z_r, p_
 
 @numba.njit(cache=True)
 def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights,
-                    acc):
+                    nodes_el, weights_el, acc):
     """Soil reaction of the contact for the sinkage ``s`` [m] below the rut bottom ``z_r`` [m].
 
     ``hr`` [m] hub penetration below the rut bottom, ``radius``, ``width`` [m], ``k``
@@ -225,19 +226,22 @@ def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound
     th_out = math.pi - math.asin(sin_out)  # eq. 3.27
     fz = 0.0
     fre = 0.0
-    nq = nodes.shape[0]
-    keep = acc.shape[0] >= _N_A + _N_NODE_VALS * 2 * nq
+    n_load = nodes.shape[0]
+    keep = acc.shape[0] >= _N_A + _N_NODE_VALS * (n_load + nodes_el.shape[0])
     for zone in range(2):
         if _zone_span(zone, th_in, th_out) <= 0.0:
             continue
-        for q in range(nq):
-            th, wq, st, p = _contour_point(zone, nodes[q], weights[q], th_in, th_out, rs,
+        zn = nodes if zone == 0 else nodes_el
+        zw = weights if zone == 0 else weights_el
+        off = 0 if zone == 0 else n_load
+        for q in range(zn.shape[0]):
+            th, wq, st, p = _contour_point(zone, zn[q], zw[q], th_in, th_out, rs,
                                            sin_in, zel, k, n, cb, z_r, p_pre, z_shift)
             ct = math.cos(th)
             fz += p * st * wq  # eq. 3.11 / 3.29 / 3.32
             fre += p * ct * wq  # eq. 3.13 / 3.34 / 3.35 (< 0 behind the bottom)
             if keep:
-                b = _N_A + _N_NODE_VALS * (zone * nq + q)
+                b = _N_A + _N_NODE_VALS * (off + q)
                 acc[b] = th
                 acc[b + 1] = wq
                 acc[b + 2] = st
@@ -261,7 +265,7 @@ def _ab_factor(g: float, g_kept: float) -> float:
 
 @numba.njit(cache=True)
 def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, tol, radius,
-              width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights, acc,
+              width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights, nodes_el, weights_el, acc,
               opts, p_gcr):
     """Root s in (s_lo, s_hi] of g(s), bracketed by g(s_lo) = g_lo < 0 < g_hi = g(s_hi).
 
@@ -297,20 +301,20 @@ def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, to
         s = s_max * q ** inv_n
         if target_kind == 0:
             _soil_integrals(s, hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound,
-                            nodes, weights, acc)
+                            nodes, weights, nodes_el, weights_el, acc)
             g = acc[_A_FZ] - tyre_force_cz(hr_or_f - s, cz, tyre.a2, tyre.b2)
         elif target_kind == 2:
             _soil_integrals(s, hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound,
-                            nodes, weights, acc)
+                            nodes, weights, nodes_el, weights_el, acc)
             g = _tyre_gap(s, hr_or_f, tyre, cz, k, n, p_gcr, opts, acc)
         elif target_kind == 3:
             fb = _curved_bottom_deflection(s, hr_or_f, radius)
             _soil_integrals(s, s + fb, radius, width, k, n, cb, z_r, p_pre, z_shift,
-                            rebound, nodes, weights, acc)
+                            rebound, nodes, weights, nodes_el, weights_el, acc)
             g = acc[_A_FZ] - fz_target
         else:
             _soil_integrals(s, s + hr_or_f, radius, width, k, n, cb, z_r, p_pre, z_shift,
-                            rebound, nodes, weights, acc)
+                            rebound, nodes, weights, nodes_el, weights_el, acc)
             g = acc[_A_FZ] - fz_target
         sa = sb
         ga = gb
@@ -343,7 +347,7 @@ def _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc
     :func:`_tyre_gap` with the mode switch or the curved-contact correction); fills ``acc``
     with the soil integrals at ``s``."""
     _soil_integrals(s, hr, radius, tyre.width, k, soil.n, soil.cb, z_r, p_pre, z_shift,
-                    opts.rebound, opts.nodes, opts.weights, acc)
+                    opts.rebound, opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc)
     if opts.mode_switch or opts.curved_contact:
         return _tyre_gap(s, hr, tyre, cz, k, soil.n, p_gcr, opts, acc)
     return acc[_A_FZ] - tyre_force_cz(hr - s, cz, tyre.a2, tyre.b2)
@@ -469,7 +473,7 @@ def _position_sinkage(hr, radius, tyre, k, soil, z_r, p_pre, z_shift, opts, acc,
         if g_hi > 0.0:
             s, _, sl = _illinois(kind, hr, 0.0, hr, s_lo, g_lo, s_hi, g_hi, tol, radius, width,
                                  tyre, cz, k, n, soil.cb, z_r, p_pre, z_shift, opts.rebound,
-                                 opts.nodes, opts.weights, acc, opts, p_gcr)
+                                 opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc, opts, p_gcr)
             if sl > 0.0:
                 slope = sl
         else:
@@ -518,10 +522,12 @@ def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f
     """
     nodes = opts.nodes
     weights = opts.weights
+    nodes_el = opts.nodes_el
+    weights_el = opts.weights_el
     width = tyre.width
     if not acc_valid:
         _soil_integrals(s, hr, tyre.radius, width, k, soil.n, soil.cb, z_r, p_pre, z_shift,
-                        opts.rebound, nodes, weights, acc)
+                        opts.rebound, nodes, weights, nodes_el, weights_el, acc)
     fz_static = acc[_A_FZ]
     fre = acc[_A_FRE]
     rs = acc[_A_RS]
@@ -547,21 +553,24 @@ def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f
     f_h = 0.0
     f_s = 0.0
     m_z = 0.0
-    nq = nodes.shape[0]
-    stored = acc.shape[0] >= _N_A + _N_NODE_VALS * 2 * nq
+    n_load = nodes.shape[0]
+    stored = acc.shape[0] >= _N_A + _N_NODE_VALS * (n_load + nodes_el.shape[0])
     for zone in range(2):
         if _zone_span(zone, th_in, th_out) <= 0.0:
             continue
-        for q in range(nq):
+        zn = nodes if zone == 0 else nodes_el
+        zw = weights if zone == 0 else weights_el
+        off = 0 if zone == 0 else n_load
+        for q in range(zn.shape[0]):
             if stored:
-                b = _N_A + _N_NODE_VALS * (zone * nq + q)
+                b = _N_A + _N_NODE_VALS * (off + q)
                 th = acc[b]
                 wq = acc[b + 1]
                 st = acc[b + 2]
                 ct = acc[b + 3]
                 p = acc[b + 4]
             else:
-                th, wq, st, p = _contour_point(zone, nodes[q], weights[q], th_in, th_out, rs,
+                th, wq, st, p = _contour_point(zone, zn[q], zw[q], th_in, th_out, rs,
                                                sin_in, zel, k, soil.n, soil.cb, z_r, p_pre,
                                                z_shift)
                 ct = math.cos(th)
@@ -732,7 +741,7 @@ def wheel_position_warm(pen_m, pen_rate_mps, vx_mps, vy_mps, omega_radps, rut_de
     if opts.wong_reece:
         wong_reece_position(h, pen_rate_mps, vx_mps, omega_radps, soil, tyre, opts, out)
         return
-    acc = _scratch(opts.nodes)
+    acc = _scratch(opts)
     valid = False
     if opts.rigid:
         s = hr
@@ -762,7 +771,7 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
         wong_reece_load(fz_n, vx_mps, omega_radps, soil, tyre, opts, out)
         return
     radius = tyre.radius
-    acc = _scratch(opts.nodes)
+    acc = _scratch(opts)
     f = 0.0
     kind = 1
     n = soil.n
@@ -785,7 +794,7 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
     for _ in range(60):
         fb = _curved_bottom_deflection(s_hi, f, radius) if kind == 3 else f
         _soil_integrals(s_hi, s_hi + fb, radius, tyre.width, k, n, soil.cb, z_r, p_pre,
-                        z_shift, opts.rebound, opts.nodes, opts.weights, acc)
+                        z_shift, opts.rebound, opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc)
         if acc[_A_FZ] >= fz_n or s_hi >= s_cap:
             break
         s_hi = min(2.0 * s_hi + 1e-6, s_cap)
@@ -795,7 +804,7 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
     else:
         s, _, _ = _illinois(kind, f, fz_n, s_hi, 0.0, -fz_n, s_hi, g_hi, 1e-7 * fz_n, radius,
                             tyre.width, tyre, 0.0, k, n, soil.cb, z_r, p_pre, z_shift,
-                            opts.rebound, opts.nodes, opts.weights, acc, opts, 0.0)
+                            opts.rebound, opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc, opts, 0.0)
     if kind == 3:
         f = _curved_bottom_deflection(s, f, radius)  # acc holds the integrals at (s, s + f)
     _finish(0.0, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa,

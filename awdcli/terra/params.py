@@ -126,6 +126,8 @@ class TerraOptions(NamedTuple):
     mode_switch: bool = False   #: rigid/elastic switch of 3.2.3 (blended, :mod:`awdcli.terra.tyre_mode`)
     mode_band: float = MODE_BAND  #: width of the mode blend in ln(p_rig / (p_i + p_c)) [-]
     curved_contact: bool = False  #: curved-contact correction of the tyre reaction (3.2.3.2)
+    nodes_el: np.ndarray = np.zeros(0)    #: Gauss-Legendre nodes on [0, 1] of the elastic zone behind the bottom
+    weights_el: np.ndarray = np.zeros(0)  #: their weights [-]
 
 
 def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -140,8 +142,18 @@ def make_options(rigid: bool = False, wong_reece: bool = False, c1: float = 0.43
                  c2: float = 0.32, multipass: bool = True, slip_sinkage: bool = True,
                  v_eps: float = 0.05, quadrature_points: int = 12, rebound: bool = True,
                  slip_sinkage_delta: float = SLIP_SINKAGE_DELTA, mode_switch: bool = False,
-                 mode_band: float = MODE_BAND, curved_contact: bool = False) -> TerraOptions:
-    """Build :class:`TerraOptions` with ``quadrature_points`` Gauss points per contact zone.
+                 mode_band: float = MODE_BAND, curved_contact: bool = False,
+                 elastic_quadrature_points: int | None = None) -> TerraOptions:
+    """Build :class:`TerraOptions` with ``quadrature_points`` Gauss points in the loading zone
+    (entry to bottom; also the Wong-Reece contact) and ``elastic_quadrature_points`` in the
+    elastic zone behind the bottom (None: as many as in the loading zone).
+
+    The default 12 + 12 points keep every force of a wheel within 0.035 % of its load and its
+    sinkage within 0.02 mm of a 64 + 64-point quadrature on the library soils (loads 2-12 kN,
+    slips -0.3 to 0.9, ruts, slip angles; ``tests/test_terra_quadrature.py``). Fewer points
+    make the contact cheaper (10 + 6: two thirds of the node work, forces within 0.07 %) but
+    move the handling results more than the forces suggest: the yaw-rate gain of a ramp
+    steer on clay by 0.27 % with 6 points behind the bottom (docs/model.md, section 3).
 
     ``c1``, ``c2`` [-] the Wong-Reece coefficients of theta_m = (c1 + c2 i) theta_1;
     ``v_eps`` [m/s] the speed regularisation at standstill; ``rebound`` False ends the
@@ -160,13 +172,15 @@ def make_options(rigid: bool = False, wong_reece: bool = False, c1: float = 0.43
         if not (0.0 <= val <= 1.0):
             raise ValueError(f"{name} must lie in [0, 1], got {val}")
     x, w = gauss_nodes(quadrature_points)
+    xe, we = gauss_nodes(quadrature_points if elastic_quadrature_points is None
+                         else elastic_quadrature_points)
     return TerraOptions(rigid=bool(rigid), wong_reece=bool(wong_reece), c1=float(c1),
                         c2=float(c2), multipass=bool(multipass), slip_sinkage=bool(slip_sinkage),
                         v_eps=float(v_eps), nodes=x, weights=w,
                         warm=np.zeros((N_WARM_SLOTS, N_WARM)), rebound=bool(rebound),
                         slip_sinkage_delta=float(slip_sinkage_delta),
                         mode_switch=bool(mode_switch), mode_band=float(mode_band),
-                        curved_contact=bool(curved_contact))
+                        curved_contact=bool(curved_contact), nodes_el=xe, weights_el=we)
 
 
 # --------------------------------------------------------------------------- from_config
@@ -247,7 +261,7 @@ def options_from_config(block: Any = None, **overrides: Any) -> TerraOptions:
     if block is not None:
         for name in ("rigid", "wong_reece", "c1", "c2", "multipass", "slip_sinkage", "v_eps",
                      "quadrature_points", "rebound", "slip_sinkage_delta", "mode_switch",
-                     "mode_band", "curved_contact"):
+                     "mode_band", "curved_contact", "elastic_quadrature_points"):
             val = block.get(name) if isinstance(block, dict) else getattr(block, name, None)
             if val is not None:
                 kw[name] = val

@@ -72,6 +72,22 @@ def test_validate_rejects_what_run_rejects(tmp_path, name):
     assert not (tmp_path / "out").exists()
 
 
+def test_bad_input_is_one_line_on_a_fresh_install(tmp_path):
+    """With nothing compiled yet (an empty kernel cache), `validate` and `run` of a bad study
+    still print the error line alone: the few small kernels compiled on the package's first
+    import are not announced around it."""
+    p = study(tmp_path, "matrix: {soil: [clay, loam]}\nexclude: [{soil: clay}, {soil: loam}]\n")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["NUMBA_CACHE_DIR"] = str(tmp_path / "empty_cache")
+    for args in (["validate", str(p)], ["run", str(p), "--out", str(tmp_path / "out"), "-j", "1"]):
+        r = subprocess.run([sys.executable, "-m", "awdcli", *args], capture_output=True, text=True,
+                           env=env, cwd=tmp_path)
+        assert r.returncode == 2, r.stderr
+        lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+        assert lines == [f"error: {p}: exclude: the exclusions remove every case"], r.stderr
+    assert not (tmp_path / "out").exists()
+
+
 def test_huge_matrix_refused_at_once_with_its_count(tmp_path):
     values = ", ".join(str(1.0 + i / 10) for i in range(10))
     keys = [f"vehicle.tyre.inflation_pressure_{a}_bar" for a in ("front", "rear")]

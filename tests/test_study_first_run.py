@@ -16,11 +16,24 @@ from awdcli.study.progress import COMPILING, StudyProgress, compile_notice
 from awdcli.study.runner import CaseTask, ProgressFile, execute_case
 
 
-def fresh_kernel():
-    """A kernel never compiled before (a new function object each call)."""
+def fresh_kernel(slow_s: float = 0.0):
+    """A kernel never compiled before (a new function object each call); with ``slow_s`` its
+    compilation takes at least that many seconds (a helper whose typing sleeps)."""
+    import time
+
+    from numba.extending import overload
+
+    def pause():
+        pass
+
+    @overload(pause)
+    def _pause():
+        time.sleep(slow_s)
+        return lambda: None
 
     @numba.njit(cache=False)
     def kernel(x):
+        pause()
         s = 0.0
         for i in range(x.size):
             s += np.sin(x[i]) * np.cos(x[i]) + np.sqrt(abs(x[i]))
@@ -106,12 +119,12 @@ def test_progress_file_throttled_and_tolerant(tmp_path):
 
 def test_notice_shown_only_when_something_compiles():
     buf = io.StringIO()
-    with compile_notice(stream=buf):
+    with compile_notice(stream=buf, delay_s=0):
         fresh_kernel()(np.ones(2))
     text = buf.getvalue()
     assert text.startswith(COMPILING) and "compiled " in text and " in " in text
     buf = io.StringIO()
-    with compile_notice(stream=buf):
+    with compile_notice(stream=buf, delay_s=0):
         np.ones(2).sum()
     assert buf.getvalue() == ""
 
@@ -126,7 +139,7 @@ def test_on_a_terminal_the_compile_has_its_own_live_line(monkeypatch):
     buf = io.StringIO()
     monkeypatch.setattr(progress_mod, "_console",
                         lambda stream: Console(file=stream, force_terminal=True, width=100))
-    with compile_notice(stream=buf):
+    with compile_notice(stream=buf, delay_s=0):
         fresh_kernel()(np.ones(2))
     text = buf.getvalue()
     assert COMPILING in text and "kernels  kernel" in text
@@ -159,7 +172,7 @@ WARM = {"warm": [], "cases": []}
 
 def _warm(case):
     WARM["warm"].append(case)
-    fresh_kernel()(np.ones(2))
+    fresh_kernel(slow_s=1.2)(np.ones(2))  # longer than the notice's delay
 
 
 warm_runner.warm_up = _warm
@@ -223,7 +236,7 @@ def test_every_command_says_when_it_compiles(monkeypatch):
     from awdcli.cli.app import app
 
     def entries(kind):
-        fresh_kernel()(np.ones(2))
+        fresh_kernel(slow_s=1.2)(np.ones(2))
         return [{"name": "x"}]
 
     monkeypatch.setattr(catalogue, "_entries", entries)
@@ -236,18 +249,43 @@ def test_nested_notices_show_once():
     """The outer notice shows the compiling, each one at its end what was compiled inside it
     and not yet said."""
     outer, inner = io.StringIO(), io.StringIO()
-    with compile_notice(stream=outer):
-        with compile_notice(stream=inner):
+    with compile_notice(stream=outer, delay_s=0):
+        with compile_notice(stream=inner, delay_s=0):
             fresh_kernel()(np.ones(2))
         assert outer.getvalue().count(COMPILING) == 1 and COMPILING not in inner.getvalue()
         assert inner.getvalue().startswith("compiled ")
         n_said = len(outer.getvalue())
     assert len(outer.getvalue()) == n_said  # nothing more compiled: nothing more said
-    with compile_notice(stream=outer):
-        with compile_notice(stream=inner):
+    with compile_notice(stream=outer, delay_s=0):
+        with compile_notice(stream=inner, delay_s=0):
             pass
         fresh_kernel()(np.ones(2))
     assert outer.getvalue()[n_said:].count("compiled ") == 1
+
+
+def test_a_short_compile_is_not_announced():
+    """Compiling that takes less than the notice's delay in all (the small kernels compiled
+    when the package is first imported) shows nothing; a longer one shows the log line once
+    the delay has passed, and the summary at the end."""
+    buf = io.StringIO()
+    with compile_notice(stream=buf, delay_s=30.0):
+        fresh_kernel()(np.ones(2))
+    assert buf.getvalue() == ""
+    buf = io.StringIO()
+    with compile_notice(stream=buf, delay_s=0.05):
+        fresh_kernel(slow_s=0.5)(np.ones(2))
+    text = buf.getvalue()
+    assert text.startswith(COMPILING) and text.count("\n") == 2 and "compiled " in text
+
+
+def test_an_error_is_the_last_word():
+    """A block that ends with an error prints no compile summary after the error's line."""
+    buf = io.StringIO()
+    with pytest.raises(ValueError):
+        with compile_notice(stream=buf, delay_s=0):
+            fresh_kernel()(np.ones(2))
+            raise ValueError("bad input")
+    assert buf.getvalue().startswith(COMPILING) and "compiled " not in buf.getvalue()
 
 
 def test_log_says_at_once_that_cases_start():

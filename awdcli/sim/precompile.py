@@ -70,9 +70,11 @@ def part_kernels(model, part: str, method: str = "rk4") -> list:
     # the tyres' load-driven contact of the static equilibrium's first guess
     tyre = [(wheel_load, (f8,) * 7 + (numba.typeof(model.P.soil), numba.typeof(model.P.tyre_f),
                                       numba.typeof(model.P.topt), numba.typeof(np.zeros(N_OUT))))]
-    if method != "rk4":
-        return tyre + [(M.update_modes, base)]
     drv = numba.typeof(model.P.drv)
+    if method != "rk4":
+        # the mode update at events, and the end of a shift phase or load hold, which the
+        # variable-step integrator asks for between its segments
+        return tyre + [(M.update_modes, base), (D.driver_next_time, (DD, drv))]
     warm = numba.typeof(model.P.topt.warm)
     return tyre + [
         (M.clutch_crossing, (X, DD, P, X, f8, f8)),

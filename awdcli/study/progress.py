@@ -43,19 +43,26 @@ def _fmt(seconds: Optional[float]) -> str:
 #: Notices open (an inner one leaves the live display to the outer one), the compilations
 #: already reported by a closed inner notice, and the live displays of a study running (a
 #: notice does not start a second live display over one).
-_OPEN = {"notices": 0, "reported": 0, "reported_s": 0.0, "live": 0}
+_OPEN = {"notices": 0, "reported": 0, "reported_s": 0.0, "live": 0, "shown": False}
+
+
+#: Seconds of compiling before the notice shows (a few small kernels, such as those compiled
+#: when the package is first imported, take well under this and are not announced).
+NOTICE_DELAY_S = 1.0
 
 
 @contextmanager
-def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
+def compile_notice(enabled: bool = True, stream=None, delay_s: float | None = None) -> Iterator[None]:
     """Show the compilation of numerical kernels that happens inside the block, if any.
 
-    Nothing is shown when every kernel comes from the cache. Otherwise, from the first kernel
-    on: on a terminal a live line while kernels compile (kernels compiled, the one compiling,
-    elapsed time); in a log a line when compiling starts. When the block ends, one line says
-    how many kernels were compiled in how long. Blocks may nest: the outermost one shows the
-    live line, each says at its end what was compiled inside it and not yet said. While a
-    study's live display is open, kernels compiled are only counted.
+    Nothing is shown when every kernel comes from the cache, or when compiling takes less
+    than ``delay_s`` seconds in all (default :data:`NOTICE_DELAY_S`). Otherwise, once it has
+    taken that long: on a terminal a live line while kernels compile (kernels compiled, the
+    one compiling, elapsed time); in a log a line that compiling has started. When the block
+    ends, one line says how many kernels were compiled in how long, unless it ends with an
+    error (the error's own line is then the last word). Blocks may nest: the outermost one
+    shows the live line, each says at its end what was compiled inside it and not yet said.
+    While a study's live display is open, kernels compiled are only counted.
     """
     if not enabled:
         yield
@@ -63,46 +70,83 @@ def compile_notice(enabled: bool = True, stream=None) -> Iterator[None]:
     from awdcli.sim.compile_watch import CompileWatch
 
     stream = stream or sys.stderr
-    state: dict = {}
+    delay = NOTICE_DELAY_S if delay_s is None else float(delay_s)
+    state: dict = {"shown": False}
+    lock = threading.Lock()
     nested = _OPEN["notices"] > 0
 
-    def on_compile(name: str, count: int) -> None:
-        if _OPEN["live"]:
-            return
-        console = state.get("console")
-        if console is None:
+    def show() -> None:
+        """Announce the compiling (at once, or from the delay's timer)."""
+        with lock:
+            if state["shown"] or state.get("idle", True) or _OPEN["live"]:
+                return
+            state["shown"] = _OPEN["shown"] = True
             console = state["console"] = _console(stream)
             if not console.is_terminal:
                 print(f"{COMPILING}: about 85 s of CPU time, cached for later runs ...",
                       file=stream, flush=True)
-        if console.is_terminal:
-            if "bar" not in state:
-                from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+                return
+            from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
-                bar = Progress(SpinnerColumn(), TextColumn(COMPILING), TimeElapsedColumn(),
-                               TextColumn("{task.completed} kernels  {task.fields[name]}"),
-                               console=console, transient=True)
-                bar.start()
-                state["bar"], state["task"] = bar, bar.add_task(COMPILING, total=None, name="")
-            state["bar"].update(state["task"], completed=count, name=name.rsplit(".", 1)[-1])
+            bar = Progress(SpinnerColumn(), TextColumn(COMPILING), TimeElapsedColumn(),
+                           TextColumn("{task.completed} kernels  {task.fields[name]}"),
+                           console=console, transient=True)
+            bar.start()
+            state["bar"] = bar
+            state["task"] = bar.add_task(COMPILING, total=None, completed=state.get("count", 0),
+                                         name=state.get("name", ""))
+
+    def on_compile(name: str, count: int) -> None:
+        if _OPEN["live"]:
+            return
+        with lock:
+            state["count"], state["name"] = count, name.rsplit(".", 1)[-1]
+            was_idle = state.get("idle", True)
+            state["idle"] = False
+            bar = state.get("bar")
+            if bar is not None:
+                bar.update(state["task"], completed=count, name=state["name"])
+        if state["shown"] or not was_idle:
+            return
+        remaining = delay - watch.seconds
+        if remaining <= 0.0:
+            show()
+        else:
+            timer = threading.Timer(remaining, show)
+            timer.daemon = True
+            state["timer"] = timer
+            timer.start()
 
     def on_idle() -> None:
-        bar = state.pop("bar", None)
+        with lock:
+            state["idle"] = True
+            timer = state.pop("timer", None)
+            bar = state.pop("bar", None)
+        if timer is not None:
+            timer.cancel()
         if bar is not None:
             bar.stop()
 
     watch = CompileWatch(None if nested else on_compile, None if nested else on_idle)
     said, said_s = _OPEN["reported"], _OPEN["reported_s"]
     _OPEN["notices"] += 1
+    failed = False
     try:
         with watch:
             yield
+    except BaseException as exc:
+        # an exit with code 0 (typer.Exit(), SystemExit(0)) is not an error
+        failed = getattr(exc, "exit_code", getattr(exc, "code", 1)) not in (0, None)
+        raise
     finally:
         _OPEN["notices"] -= 1
         on_idle()
         count = watch.count - (_OPEN["reported"] - said)
         seconds = max(watch.seconds - (_OPEN["reported_s"] - said_s), 0.0)
-        if count > 0:
+        shown = state["shown"] or _OPEN["shown"]
+        if _OPEN["notices"] == 0:
+            _OPEN["shown"] = False
+        if count > 0 and not failed and (shown or seconds >= delay):
             kernels = "kernel" if count == 1 else "kernels"
             print(f"compiled {count} numerical {kernels} in {seconds:.0f} s (cached for later runs)",
                   file=stream, flush=True)

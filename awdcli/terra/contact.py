@@ -197,11 +197,13 @@ def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound
 
     ``hr`` [m] hub penetration below the rut bottom, ``radius``, ``width`` [m], ``k``
     [N/m^(n+2)], ``n`` [-], ``cb`` [N/m^3], ``p_pre`` [Pa], ``z_shift`` [m]; ``rebound``
-    False ends the contact at the bottom (no elastic zone, ``z_el = 0``).  Fills ``acc``
+    False ends the contact at the bottom (no elastic zone, ``z_el = 0``); ``nodes``,
+    ``weights`` the Gauss points on [0, 1] of the loading zone, ``nodes_el``, ``weights_el``
+    those of the elastic zone (:func:`awdcli.terra.params.make_options`).  Fills ``acc``
     with the vertical force [N], the compaction resistance [N], the substitution radius [m],
     the entry and exit angles [rad], the peak pressure [Pa] and the elastic rebound [m].
     When ``acc`` is a :func:`_scratch` array, the contour nodes (angle, weight, sine,
-    cosine, pressure) follow, so that :func:`_finish` integrates the shear on the same nodes
+    cosine, pressure; the loading zone's, then the elastic zone's) follow, so that :func:`_finish` integrates the shear on the same nodes
     without evaluating them again.
     """
     if s <= 0.0:

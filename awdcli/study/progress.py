@@ -81,7 +81,7 @@ def compile_notice(enabled: bool = True, stream=None, delay_s: float | None = No
             if state["shown"] or state.get("idle", True) or _OPEN["live"]:
                 return
             state["shown"] = _OPEN["shown"] = True
-            console = state["console"] = _console(stream)
+            console = _console(stream)
             if not console.is_terminal:
                 print(f"{COMPILING}: about 85 s of CPU time, cached for later runs ...",
                       file=stream, flush=True)
@@ -143,7 +143,7 @@ def compile_notice(enabled: bool = True, stream=None, delay_s: float | None = No
         on_idle()
         count = watch.count - (_OPEN["reported"] - said)
         seconds = max(watch.seconds - (_OPEN["reported_s"] - said_s), 0.0)
-        shown = state["shown"] or _OPEN["shown"]
+        shown = _OPEN["shown"]  # this notice's or an enclosing one's (set together)
         if _OPEN["notices"] == 0:
             _OPEN["shown"] = False
         if count > 0 and not failed and (shown or seconds >= delay):

@@ -129,11 +129,27 @@ _N_A = 7
 _N_NODE_VALS = 5
 
 
+@numba.njit(cache=True, inline="always")
+def _scratch_size(nodes, nodes_el):
+    """Length of a :func:`_scratch` array: the scalars and the values of every node of the
+    loading zone (``nodes``) and the elastic zone (``nodes_el``)."""
+    return _N_A + _N_NODE_VALS * (nodes.shape[0] + nodes_el.shape[0])
+
+
+@numba.njit(cache=True, inline="always")
+def _zone_nodes(zone, nodes, weights, nodes_el, weights_el):
+    """Gauss nodes and weights of ``zone`` (0 loading, 1 elastic) and the index of its first
+    node among the stored node values."""
+    if zone == 0:
+        return nodes, weights, 0
+    return nodes_el, weights_el, nodes.shape[0]
+
+
 @numba.njit(cache=True)
 def _scratch(opts):
     """Scratch array of :func:`_soil_integrals` with room for the per-node values of the
     options ``opts`` (:class:`awdcli.terra.params.TerraOptions`)."""
-    return np.empty(_N_A + _N_NODE_VALS * (opts.nodes.shape[0] + opts.nodes_el.shape[0]))
+    return np.empty(_scratch_size(opts.nodes, opts.nodes_el))
 
 
 @numba.njit(cache=True)
@@ -203,8 +219,8 @@ def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound
     with the vertical force [N], the compaction resistance [N], the substitution radius [m],
     the entry and exit angles [rad], the peak pressure [Pa] and the elastic rebound [m].
     When ``acc`` is a :func:`_scratch` array, the contour nodes (angle, weight, sine,
-    cosine, pressure; the loading zone's, then the elastic zone's) follow, so that :func:`_finish` integrates the shear on the same nodes
-    without evaluating them again.
+    cosine, pressure; the loading zone's, then the elastic zone's) follow, so that
+    :func:`_finish` integrates the shear on the same nodes without evaluating them again.
     """
     if s <= 0.0:
         for q in range(_N_A):
@@ -228,14 +244,11 @@ def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound
     th_out = math.pi - math.asin(sin_out)  # eq. 3.27
     fz = 0.0
     fre = 0.0
-    n_load = nodes.shape[0]
-    keep = acc.shape[0] >= _N_A + _N_NODE_VALS * (n_load + nodes_el.shape[0])
+    keep = acc.shape[0] >= _scratch_size(nodes, nodes_el)
     for zone in range(2):
         if _zone_span(zone, th_in, th_out) <= 0.0:
             continue
-        zn = nodes if zone == 0 else nodes_el
-        zw = weights if zone == 0 else weights_el
-        off = 0 if zone == 0 else n_load
+        zn, zw, off = _zone_nodes(zone, nodes, weights, nodes_el, weights_el)
         for q in range(zn.shape[0]):
             th, wq, st, p = _contour_point(zone, zn[q], zw[q], th_in, th_out, rs,
                                            sin_in, zel, k, n, cb, z_r, p_pre, z_shift)
@@ -267,8 +280,8 @@ def _ab_factor(g: float, g_kept: float) -> float:
 
 @numba.njit(cache=True)
 def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, tol, radius,
-              width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights, nodes_el, weights_el, acc,
-              opts, p_gcr):
+              width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights, nodes_el,
+              weights_el, acc, opts, p_gcr):
     """Root s in (s_lo, s_hi] of g(s), bracketed by g(s_lo) = g_lo < 0 < g_hi = g(s_hi).
 
     Bracketed regula falsi with the Anderson-Bjoerck modification;
@@ -349,7 +362,8 @@ def _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc
     :func:`_tyre_gap` with the mode switch or the curved-contact correction); fills ``acc``
     with the soil integrals at ``s``."""
     _soil_integrals(s, hr, radius, tyre.width, k, soil.n, soil.cb, z_r, p_pre, z_shift,
-                    opts.rebound, opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc)
+                    opts.rebound, opts.nodes, opts.weights, opts.nodes_el, opts.weights_el,
+                    acc)
     if opts.mode_switch or opts.curved_contact:
         return _tyre_gap(s, hr, tyre, cz, k, soil.n, p_gcr, opts, acc)
     return acc[_A_FZ] - tyre_force_cz(hr - s, cz, tyre.a2, tyre.b2)
@@ -475,7 +489,8 @@ def _position_sinkage(hr, radius, tyre, k, soil, z_r, p_pre, z_shift, opts, acc,
         if g_hi > 0.0:
             s, _, sl = _illinois(kind, hr, 0.0, hr, s_lo, g_lo, s_hi, g_hi, tol, radius, width,
                                  tyre, cz, k, n, soil.cb, z_r, p_pre, z_shift, opts.rebound,
-                                 opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc, opts, p_gcr)
+                                 opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc,
+                                 opts, p_gcr)
             if sl > 0.0:
                 slope = sl
         else:
@@ -555,14 +570,11 @@ def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f
     f_h = 0.0
     f_s = 0.0
     m_z = 0.0
-    n_load = nodes.shape[0]
-    stored = acc.shape[0] >= _N_A + _N_NODE_VALS * (n_load + nodes_el.shape[0])
+    stored = acc.shape[0] >= _scratch_size(nodes, nodes_el)
     for zone in range(2):
         if _zone_span(zone, th_in, th_out) <= 0.0:
             continue
-        zn = nodes if zone == 0 else nodes_el
-        zw = weights if zone == 0 else weights_el
-        off = 0 if zone == 0 else n_load
+        zn, zw, off = _zone_nodes(zone, nodes, weights, nodes_el, weights_el)
         for q in range(zn.shape[0]):
             if stored:
                 b = _N_A + _N_NODE_VALS * (off + q)
@@ -796,7 +808,8 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
     for _ in range(60):
         fb = _curved_bottom_deflection(s_hi, f, radius) if kind == 3 else f
         _soil_integrals(s_hi, s_hi + fb, radius, tyre.width, k, n, soil.cb, z_r, p_pre,
-                        z_shift, opts.rebound, opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc)
+                        z_shift, opts.rebound, opts.nodes, opts.weights, opts.nodes_el,
+                        opts.weights_el, acc)
         if acc[_A_FZ] >= fz_n or s_hi >= s_cap:
             break
         s_hi = min(2.0 * s_hi + 1e-6, s_cap)
@@ -806,7 +819,8 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
     else:
         s, _, _ = _illinois(kind, f, fz_n, s_hi, 0.0, -fz_n, s_hi, g_hi, 1e-7 * fz_n, radius,
                             tyre.width, tyre, 0.0, k, n, soil.cb, z_r, p_pre, z_shift,
-                            opts.rebound, opts.nodes, opts.weights, opts.nodes_el, opts.weights_el, acc, opts, 0.0)
+                            opts.rebound, opts.nodes, opts.weights, opts.nodes_el,
+                            opts.weights_el, acc, opts, 0.0)
     if kind == 3:
         f = _curved_bottom_deflection(s, f, radius)  # acc holds the integrals at (s, s + f)
     _finish(0.0, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa,

@@ -186,7 +186,8 @@ def _hump_forces_faces(dw, xi, mu0, gc, p_bulk, mode, twist_s, f1, f2, p):
         # contact force and Coulomb twist reinforce each other: fixed point (eq. 5.88), four
         # iterations at most; once an iteration returns the contact force it started from,
         # the later ones would repeat it (on the stop the leading edge rests on the contact
-        # film, the wedge no longer depends on the twist, and this is the first iteration)
+        # film, the wedge no longer depends on the twist, and this is the first iteration);
+        # either way ``contact`` ends as max(force, 0) of the last force
         contact = max(force, 0.0)
         for _ in range(4):
             twist = twist_s + coulomb_twist(contact, p)
@@ -195,7 +196,6 @@ def _hump_forces_faces(dw, xi, mu0, gc, p_bulk, mode, twist_s, f1, f2, p):
             if c_new == contact:
                 break
             contact = c_new
-        contact = max(force, 0.0)
     return twist, contact, force, damping
 
 

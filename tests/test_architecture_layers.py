@@ -2,7 +2,7 @@
 
 config -> physics (terra, visco, vehicle; drivetrain, which composes visco devices) -> sim
 -> manoeuvres, metrics -> study -> sample, tune -> cli.  Foundation modules (errors, outputs,
-fit_statistics) sit below everything.  Physics packages do not import each other, except
+fit_statistics, kernels) sit below everything.  Physics packages do not import each other, except
 the drivetrain, which builds the visco-lock devices into the driveline.
 """
 
@@ -18,7 +18,7 @@ import awdcli
 ROOT = Path(awdcli.__file__).parent
 
 LAYER = {
-    "errors": 0, "outputs": 0, "fit_statistics": 0, "__init__": 0,
+    "errors": 0, "outputs": 0, "fit_statistics": 0, "kernels": 0, "__init__": 0,
     "config": 1,
     "terra": 2, "visco": 2, "vehicle": 2, "drivetrain": 2,
     "sim": 3,

@@ -406,6 +406,7 @@ def build_from_spec(spec: DrivetrainSpec, layout="O-O-O", unit_models=None, unit
     net = build_network(lay, lumped_inertias(spec), spec.shaft_k, spec.shaft_c, spec.shaft_offset,
                         spec.shaft_backlash, ratio, eff, spec.transfer_ratio, spec.axle_ratio_front,
                         spec.axle_ratio_rear)
+    net = net._replace(scratch=np.zeros(K.scratch_size(net.G.shape[2], net.unit_a.shape[0])))
     eng = EngineParams(
         speed_radps=np.asarray(spec.engine_speed_radps, float),
         torque_Nm=np.asarray(spec.engine_torque_Nm, float),

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import numba
 import numpy as np
+from awdcli.kernels import kernel
 
 
 class EngineParams(NamedTuple):
@@ -74,7 +74,7 @@ class ClutchParams(NamedTuple):
     transmission_damping_Nms: float
 
 
-@numba.njit(cache=True)
+@kernel
 def effective_radius(r_inner_m, r_outer_m):
     """Effective torque radius of an annular plate under uniform pressure [m].
 
@@ -83,7 +83,7 @@ def effective_radius(r_inner_m, r_outer_m):
     return 2.0 / 3.0 * (r_outer_m**3 - r_inner_m**3) / (r_outer_m**2 - r_inner_m**2)
 
 
-@numba.njit(cache=True)
+@kernel
 def clutch_capacity(p, command, static):
     """Torque capacity of the clutch [N m] for a command 0..1 [-].
 
@@ -95,13 +95,39 @@ def clutch_capacity(p, command, static):
     return c * p.clamp_force_N * mu * p.n_surfaces * effective_radius(p.r_inner_m, p.r_outer_m)
 
 
-@numba.njit(cache=True)
+@kernel
+def table_interp(x, xp, fp):
+    """``np.interp(x, xp, fp)`` for a scalar ``x`` and increasing ``xp``: the same arithmetic
+    (end values held outside, a node's own value on it), without the array numba's ``np.interp``
+    allocates for its result."""
+    n = xp.shape[0]
+    if n == 1:
+        return fp[0]
+    if np.isnan(x):
+        return x
+    if x < xp[0]:
+        return fp[0]
+    if x >= xp[n - 1]:
+        return fp[n - 1]
+    j = np.searchsorted(xp, x, side="right") - 1  # xp[j] <= x < xp[j + 1]
+    if xp[j] == x:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    r = slope * (x - xp[j]) + fp[j]
+    if np.isnan(r):  # as numpy: from the other end, then the common value of a flat segment
+        r = slope * (x - xp[j + 1]) + fp[j + 1]
+        if np.isnan(r) and fp[j] == fp[j + 1]:
+            r = fp[j]
+    return r
+
+
+@kernel
 def full_load_torque(p, w_radps):
     """Full-load net torque of the table at engine speed w [N m] (end values held outside)."""
-    return np.interp(w_radps, p.speed_radps, p.torque_Nm)
+    return table_interp(w_radps, p.speed_radps, p.torque_Nm)
 
 
-@numba.njit(cache=True)
+@kernel
 def governor_factor(p, w_radps):
     """Fuel fraction left by the governor [-]: 1 up to the governed speed, falling linearly to 0
     at the cut-off speed and 0 above (the thesis: "if the engine speed exceeds the maximum
@@ -113,7 +139,7 @@ def governor_factor(p, w_radps):
     return (p.cutoff_speed_radps - w_radps) / (p.cutoff_speed_radps - p.governed_speed_radps)
 
 
-@numba.njit(cache=True)
+@kernel
 def effective_throttle(p, throttle, w_radps):
     """Throttle [0..1] after the idle governor: it opens linearly below idle speed."""
     th = min(max(throttle, 0.0), 1.0)
@@ -125,7 +151,7 @@ def effective_throttle(p, throttle, w_radps):
     return th
 
 
-@numba.njit(cache=True)
+@kernel
 def friction_torque(p, w_radps):
     """Internal friction torque M_f opposing rotation [N m] (positive for w > 0).
 
@@ -137,7 +163,7 @@ def friction_torque(p, w_radps):
     return p.friction_torque_Nm * s + p.friction_coeff_Nms * w_radps
 
 
-@numba.njit(cache=True)
+@kernel
 def engine_torque(p, throttle, w_radps):
     """Combustion torque M_e of eq. 4.78 [N m].
 

@@ -22,9 +22,9 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import numba
 import numpy as np
 
+from awdcli.kernels import kernel, kernel_inline
 from awdcli.drivetrain.engine import clutch_capacity, effective_throttle, engine_torque, friction_torque
 from awdcli.drivetrain.topology import N_ENGINE, N_GB_IN, N_GB_OUT, N_CENTRE, N_NODES, N_SHAFTS
 from awdcli.drivetrain.topology import N_PINION_F, N_PINION_R, N_TC_IN, N_WHEEL
@@ -121,7 +121,7 @@ class CharacteristicUnits(NamedTuple):
     state_off: np.ndarray
 
 
-@numba.njit(cache=True)
+@kernel
 def backlash_twist(phi, backlash):
     """Effective twist of a shaft with free play [rad] and its engagement d(out)/d(phi) [-].
 
@@ -149,14 +149,14 @@ def backlash_twist(phi, backlash):
     return out, eng
 
 
-@numba.njit(cache=True)
+@kernel
 def _fade(w, w_creep):
     """Direction of a friction-like loss torque: sign(w), fading linearly inside |w| < w_creep."""
     r = w / w_creep
     return min(max(r, -1.0), 1.0)
 
 
-@numba.njit(cache=True)
+@kernel
 def brake_torque(capacity_Nm, w_radps, other_Nm, band_radps):
     """Brake torque on a wheel [N m] (a friction brake that holds a wheel at rest).
 
@@ -182,13 +182,13 @@ def brake_torque(capacity_Nm, w_radps, other_Nm, band_radps):
     return min(max(t, -capacity_Nm), capacity_Nm)
 
 
-@numba.njit(cache=True)
+@kernel
 def phi_base(net):
     """Index of the first unit state in the state vector."""
     return net.massive_nodes.shape[0] + N_SHAFTS
 
 
-@numba.njit(cache=True)
+@kernel
 def _unit_torque(units, visco, u, dw, x, base, fp, dxu, chu):
     """Torque of unit u at speed difference dw [N m]; fills its state derivative and channels.
 
@@ -209,7 +209,7 @@ def _unit_torque(units, visco, u, dw, x, base, fp, dxu, chu):
                               fp[u, 2], dxu, chu)
 
 
-@numba.njit(cache=True)
+@kernel
 def _unit_props(units, visco, x, base, fp):
     """Fill ``fp`` (nU, 3) with each visco-lock unit's fluid properties at its state in
     ``x`` (:func:`awdcli.visco.unit.unit_props`; nothing without ``visco``)."""
@@ -222,7 +222,7 @@ def _unit_props(units, visco, x, base, fp):
             fp[u, 2] = gc
 
 
-@numba.njit(cache=True)
+@kernel
 def _element_torques(w, phi, net, drv, units, visco, x, fp, tau, shaft_T, unit_T, unit_dx, unit_ch):
     """Torques of shafts and units on the bodies for body speeds w; returns the loss power [W].
 
@@ -261,7 +261,7 @@ def _element_torques(w, phi, net, drv, units, visco, x, fp, tau, shaft_T, unit_T
     return loss
 
 
-@numba.njit(cache=True)
+@kernel
 def _unit_torque_slope(K, m, vp, dw, core_K, plate, mode, rho, nu_t, gc):
     """Torque of one unit at speed difference dw [N m] and its slope d(torque)/d(dw)
     [N m s/rad] (>= 0, possibly infinite at dw = 0 for an exponent below one), from scalars
@@ -279,7 +279,7 @@ def _unit_torque_slope(K, m, vp, dw, core_K, plate, mode, rho, nu_t, gc):
         return unit_torque_slope_state(dw, core_K, plate, mode, vp, rho, nu_t, gc)
 
 
-@numba.njit(cache=True)
+@kernel
 def _units_balance(s, r, dr, uinfo, visco, fp):
     """The units' part of one massless coordinate's balance at ``s``: ``r`` and ``dr`` less
     each unit's ``gd t(dw + gd s)`` [N m] and ``gd^2 dt/d(dw)`` [N m s/rad] (``uinfo`` rows:
@@ -301,7 +301,35 @@ def _units_balance(s, r, dr, uinfo, visco, fp):
     return r, dr
 
 
-@numba.njit(cache=True)
+#: Values per torque unit in ``NetworkParams.scratch``: its fluid properties (3), torque, state
+#: derivatives, channels, and the 7 values of :func:`_solve_massless`
+_UNIT_SCRATCH = 3 + 1 + N_UNIT_STATE + N_UNIT_CHANNELS + 7
+
+
+def scratch_size(nq_max: int, n_units: int) -> int:
+    """Length of ``NetworkParams.scratch`` for a network of ``nq_max`` coordinates per mode and
+    ``n_units`` torque units: the work space of :func:`derivs` (coordinate speeds and their
+    rates, node speeds, torques and accelerations, shaft torques, the units' values) and of
+    :func:`awdcli.drivetrain.modes.project_speeds` (two coordinate vectors)."""
+    return 5 * nq_max + 3 * N_NODES + N_SHAFTS + n_units * _UNIT_SCRATCH
+
+
+@kernel_inline
+def _units_offset(net):
+    """Offset of the units' values in ``net.scratch``."""
+    return 3 * net.G.shape[2] + 3 * N_NODES + N_SHAFTS
+
+
+@kernel_inline
+def projection_scratch(net):
+    """The two coordinate vectors of ``net.scratch`` that
+    :func:`awdcli.drivetrain.modes.project_speeds` works in."""
+    nq = net.G.shape[2]
+    o = _units_offset(net) + net.unit_a.shape[0] * _UNIT_SCRATCH
+    return net.scratch[o:o + nq], net.scratch[o + nq:o + 2 * nq]
+
+
+@kernel
 def _solve_massless(w, phi, net, drv, units, visco, x, mode, fp):
     """Speeds of the massless coordinates from G_0^T tau = 0, one coordinate at a time
     (their bodies are disjoint, so the balances decouple).
@@ -318,7 +346,9 @@ def _solve_massless(w, phi, net, drv, units, visco, x, mode, fp):
     nu = net.unit_a.shape[0]
     base = phi_base(net)
     # per unit: gd, dw at s = 0, K, m, core temperature, plate position, mode
-    uinfo = np.zeros((nu, 7))
+    o = _units_offset(net) + nu * (_UNIT_SCRATCH - 7)
+    uinfo = net.scratch[o:o + 7 * nu].reshape((nu, 7))
+    uinfo[:, :] = 0.0
     for j in range(net.nq0[mode]):
         g = net.G[mode, :, nm + j]
         d = 0.0
@@ -389,7 +419,7 @@ def _solve_massless(w, phi, net, drv, units, visco, x, mode, fp):
             w[n] += g[n] * s_new
 
 
-@numba.njit(cache=True)
+@kernel
 def derivs(x, throttle, clutch_cmd, gear, clutch_locked, brake_Nm, tyre_Nm,
            eng, clu, net, drv, units, visco, dx, ch):
     """Drivetrain state derivatives and output channels.
@@ -413,28 +443,43 @@ def derivs(x, throttle, clutch_cmd, gear, clutch_locked, brake_Nm, tyre_Nm,
     nM = net.massive_nodes.shape[0]
     nm = net.nqm[mode]
     phi = x[nM:nM + N_SHAFTS]
+    # work space (net.scratch, zeroed): coordinate speeds, their right-hand side and rates,
+    # node speeds, torques, accelerations, shaft torques, the units' values
+    nq = net.G.shape[2]
+    nu = net.unit_a.shape[0]
+    sc = net.scratch
+    if sc.shape[0] < _units_offset(net) + nu * _UNIT_SCRATCH + 2 * nq:
+        raise ValueError("NetworkParams.scratch is shorter than scratch_size()")
+    q = sc[0:nm]
+    rhs = sc[nq:nq + nm]
+    qd = sc[2 * nq:2 * nq + nm]
+    o = 3 * nq
+    w = sc[o:o + N_NODES]
+    tau = sc[o + N_NODES:o + 2 * N_NODES]
+    wd = sc[o + 2 * N_NODES:o + 3 * N_NODES]
+    shaft_T = sc[o + 3 * N_NODES:o + 3 * N_NODES + N_SHAFTS]
+    o = _units_offset(net)
+    fp = sc[o:o + 3 * nu].reshape((nu, 3))
+    o += 3 * nu
+    unit_T = sc[o:o + nu]
+    o += nu
+    unit_dx = sc[o:o + nu * N_UNIT_STATE].reshape((nu, N_UNIT_STATE))
+    o += nu * N_UNIT_STATE
+    unit_ch = sc[o:o + nu * N_UNIT_CHANNELS].reshape((nu, N_UNIT_CHANNELS))
+    sc[0:_units_offset(net) + nu * (_UNIT_SCRATCH - 7)] = 0.0
     # body speeds from the massive coordinates
-    q = np.zeros(nm)
     for i in range(nm):
         acc = 0.0
         for k in range(nM):
             acc += net.Pm[mode, i, k] * x[k]
         q[i] = acc
-    w = np.zeros(N_NODES)
     for n in range(N_NODES):
         acc = 0.0
         for i in range(nm):
             acc += net.G[mode, n, i] * q[i]
         w[n] = acc
-    tau = np.zeros(N_NODES)
-    shaft_T = np.zeros(N_SHAFTS)
-    nu = net.unit_a.shape[0]
-    fp = np.zeros((nu, 3))
     _unit_props(units, visco, x, phi_base(net), fp)
     _solve_massless(w, phi, net, drv, units, visco, x, mode, fp)
-    unit_T = np.zeros(nu)
-    unit_dx = np.zeros((nu, N_UNIT_STATE))
-    unit_ch = np.zeros((nu, N_UNIT_CHANNELS))
     loss = _element_torques(w, phi, net, drv, units, visco, x, fp, tau, shaft_T, unit_T, unit_dx, unit_ch)
     # transfer case and final drive mesh losses (eq. 4.85 applied to each mesh); their input
     # torque is the shaft torque entering them
@@ -476,9 +521,6 @@ def derivs(x, throttle, clutch_cmd, gear, clutch_locked, brake_Nm, tyre_Nm,
     eta = net.gear_eff[gear] if gear > 0 else 1.0
     sgt = _fade(wt, drv.loss_creep_radps)
     lg = 0.0
-    rhs = np.zeros(nm)
-    qd = np.zeros(nm)
-    wd = np.zeros(N_NODES)
     n_pass = 3 if (gear > 0 and eta < 1.0) else 1
     m_a = 0.0
     for _it in range(n_pass):

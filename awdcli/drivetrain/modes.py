@@ -15,15 +15,16 @@ Argument ``args`` is the tuple ``Drivetrain.kernel_args`` = (eng, clu, net, drv,
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
-from awdcli.drivetrain.kernel import CH_CLUTCH_MARGIN, CH_UNIT, N_CHANNELS, N_UNIT_CH, UNIT_CH_DW, derivs
+from awdcli.kernels import allocating_kernel, kernel
+from awdcli.drivetrain.kernel import (CH_CLUTCH_MARGIN, CH_UNIT, N_CHANNELS, N_UNIT_CH, UNIT_CH_DW, derivs,
+                                      projection_scratch)
 from awdcli.drivetrain.topology import N_ENGINE, N_GB_IN, N_SHAFTS
 from awdcli.visco.unit import N_UNIT_STATE, update_mode
 
 
-@numba.njit(cache=True)
+@kernel
 def _node_index(net, node):
     for k in range(net.massive_nodes.shape[0]):
         if net.massive_nodes[k] == node:
@@ -31,7 +32,7 @@ def _node_index(net, node):
     return -1
 
 
-@numba.njit(cache=True)
+@kernel
 def project_speeds(x, gear, clutch_locked, net):
     """Project the massive body speeds of x (in place) onto a mode's constraints.
 
@@ -40,14 +41,13 @@ def project_speeds(x, gear, clutch_locked, net):
     mode = 2 * gear + (1 if clutch_locked else 0)
     nm = net.nqm[mode]
     nM = net.massive_nodes.shape[0]
-    p = np.zeros(nm)
+    p, q = projection_scratch(net)
     for i in range(nm):
         acc = 0.0
         for k in range(nM):
             n = net.massive_nodes[k]
             acc += net.G[mode, n, i] * net.inertia[n] * x[k]
         p[i] = acc
-    q = np.zeros(nm)
     for i in range(nm):
         acc = 0.0
         for j in range(nm):
@@ -61,13 +61,13 @@ def project_speeds(x, gear, clutch_locked, net):
         x[k] = acc
 
 
-@numba.njit(cache=True)
+@kernel
 def slip_speed(x, net):
     """Engine minus gearbox input speed [rad/s] (slip -> stick event when it crosses zero)."""
     return x[_node_index(net, N_ENGINE)] - x[_node_index(net, N_GB_IN)]
 
 
-@numba.njit(cache=True)
+@allocating_kernel
 def clutch_margin(x, throttle, clutch_cmd, gear, brake_Nm, tyre_Nm, eng, clu, net, drv, units, visco):
     """Static capacity minus |torque of the stuck clutch| [N m] at state x (eq. 4.83)."""
     xs = x.copy()
@@ -78,7 +78,7 @@ def clutch_margin(x, throttle, clutch_cmd, gear, brake_Nm, tyre_Nm, eng, clu, ne
     return ch[CH_CLUTCH_MARGIN]
 
 
-@numba.njit(cache=True)
+@kernel
 def next_clutch_locked(x_prev, x, locked, throttle, clutch_cmd, gear, brake_Nm, tyre_Nm,
                        eng, clu, net, drv, units, visco):
     """Clutch mode after a step from x_prev to x.
@@ -97,7 +97,7 @@ def next_clutch_locked(x_prev, x, locked, throttle, clutch_cmd, gear, brake_Nm, 
     return False
 
 
-@numba.njit(cache=True)
+@kernel
 def update_unit_modes(x, ch, net, units, visco):
     """Switch the hump mode of each visco-lock unit after an accepted step (in place).
 

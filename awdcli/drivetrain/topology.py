@@ -86,6 +86,9 @@ class NetworkParams(NamedTuple):
     gear_ratio : (n_gears+1,) ratio of gearbox input to output speed (index 0 unused) [-]
     gear_eff : (n_gears+1,) gear mesh efficiency [-]
     transfer_ratio : transfer box input / centre carrier speed [-]
+    scratch : work space of the drivetrain kernels, of length
+        :func:`awdcli.drivetrain.kernel.scratch_size` (set by the builder; its values mean
+        nothing between calls)
     """
 
     inertia: np.ndarray
@@ -108,6 +111,7 @@ class NetworkParams(NamedTuple):
     gear_ratio: np.ndarray
     gear_eff: np.ndarray
     transfer_ratio: float
+    scratch: np.ndarray
 
 
 class _Coords:
@@ -277,4 +281,5 @@ def build_network(layout: LayoutSpec, inertia: np.ndarray, shaft_k, shaft_c, sha
         unit_pos=np.array(units_pos, dtype=np.int64),
         gear_ratio=np.asarray(gear_ratio, float), gear_eff=np.asarray(gear_eff, float),
         transfer_ratio=float(transfer_ratio),
+        scratch=np.zeros(0),
     )

@@ -44,6 +44,7 @@ from awdcli.sim.model import (
     IX_TRAVEL,
     N_DD,
     SimParams,
+    _W_DT,
 )
 from awdcli.terra.params import options_from_config, soil_from_config, tyre_from_config
 from awdcli.vehicle.chassis import N_CHASSIS_STATE, design_state
@@ -201,6 +202,7 @@ def build_model(case, stage: Stage, *, contact: int = CONTACT_TERRA, contact_k_N
         stop_mode=int(stage.stop_mode),
         stop_slip=float(stage.stop_slip),
         stop_after=float(stage.stop_after_s),
+        wk=np.empty(_W_DT + int(dt.n_state)),
     )
     spec, keep = channel_layout(dt)
     names = list(_CHASSIS_NAMES) + ["travel_m", "pid_integral_m", "pid_filter_mps", "load_capacity_N", "load_speed_filter_mps"] + list(dt.state_names)

@@ -1,6 +1,6 @@
 """Watching the just-in-time compilation of the numerical kernels.
 
-The hot kernels are ``numba.njit(cache=True)`` functions: the first call of a kernel in a
+The hot kernels are cached numba functions (:mod:`awdcli.kernels`): the first call of a kernel in a
 fresh installation compiles it (about 85 s of CPU time for the whole simulator), later
 processes load it from numba's cache (``NUMBA_CACHE_DIR``, default ``__pycache__`` beside the
 sources). :class:`CompileWatch` counts the kernels compiled while it is active and the wall

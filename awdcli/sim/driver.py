@@ -61,9 +61,9 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import numba
 import numpy as np
 
+from awdcli.kernels import kernel
 from awdcli.sim.tables import table_hold, table_linear
 
 SPEED_OPEN = 0
@@ -180,7 +180,7 @@ class DriverParams(NamedTuple):
     hold_fraction: float = 0.0  # held load / drawbar pull at full slip (<= 0: hold the capacity) [-]
 
 
-@numba.njit(cache=True)
+@kernel
 def _clip(x: float, lo: float, hi: float) -> float:
     if x < lo:
         return lo
@@ -189,7 +189,7 @@ def _clip(x: float, lo: float, hi: float) -> float:
     return x
 
 
-@numba.njit(cache=True)
+@kernel
 def pid_output(err: float, integral: float, v_meas: float, v_filter: float, p: DriverParams) -> float:
     """Raw PID output (before saturation) [-].
 
@@ -200,7 +200,7 @@ def pid_output(err: float, integral: float, v_meas: float, v_filter: float, p: D
     return p.kp * err + p.ki * integral - p.kd * deriv
 
 
-@numba.njit(cache=True)
+@kernel
 def driver_commands(t, xd, dd, v_vehicle, v_wheel, engine_speed_radps, p, cmd, dxd):
     """Driver commands at time ``t`` and the driver state derivatives.
 
@@ -277,7 +277,7 @@ def driver_commands(t, xd, dd, v_vehicle, v_wheel, engine_speed_radps, p, cmd, d
     cmd[CMD_SPEED_MEAS] = v_meas
 
 
-@numba.njit(cache=True)
+@kernel
 def load_capacity(t, xd, dd, p):
     """The load vehicle's braking capacity [N] at time ``t`` (0 without a load vehicle)."""
     if not p.load_vehicle or t < p.load_t0_s:
@@ -287,7 +287,7 @@ def load_capacity(t, xd, dd, p):
     return max(xd[XD_LOAD], 0.0)
 
 
-@numba.njit(cache=True)
+@kernel
 def load_growth(t, xd, dd, v_vehicle, p):
     """Growth rate of the braking capacity [N/s] (module docstring); 0 before the load is
     applied, during a hold and without a load vehicle."""
@@ -298,7 +298,7 @@ def load_growth(t, xd, dd, v_vehicle, p):
     return p.load_rate_N_per_s * _clip(1.0 - p.load_mass_kg * decel / allowed, 0.0, 1.0)
 
 
-@numba.njit(cache=True)
+@kernel
 def towing_force(t, xd, dd, v_vehicle, p):
     """Towing force at the hitch [N] (positive pulls backwards).
 
@@ -311,7 +311,7 @@ def towing_force(t, xd, dd, v_vehicle, p):
     return load_capacity(t, xd, dd, p) * _clip(v_vehicle / p.crawl_speed_mps, 0.0, 1.0)
 
 
-@numba.njit(cache=True)
+@kernel
 def load_update(t, dd, full_slip, pull_N, capacity_N, p):
     """Advance the load vehicle's programme at time ``t`` (called between steps).
 
@@ -353,7 +353,7 @@ def load_update(t, dd, full_slip, pull_N, capacity_N, p):
     return LOAD_HOLD_STARTED
 
 
-@numba.njit(cache=True)
+@kernel
 def driver_event(t, dd, engine_speed_radps, p):
     """Continuous function whose zero crossing asks for :func:`driver_update`.
 
@@ -371,7 +371,7 @@ def driver_event(t, dd, engine_speed_radps, p):
     return -1.0
 
 
-@numba.njit(cache=True)
+@kernel
 def driver_next_time(dd, p):
     """Time [s] at which the current shift phase or load hold ends (``inf`` when none runs)."""
     phase = int(dd[DD_PHASE])
@@ -385,7 +385,7 @@ def driver_next_time(dd, p):
     return t_next
 
 
-@numba.njit(cache=True)
+@kernel
 def driver_update(t, dd, engine_speed_radps, p):
     """Advance the discrete driver state at time ``t``; True when something changed.
 

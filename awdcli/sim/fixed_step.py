@@ -62,9 +62,9 @@ or infinite; the index of the first bad state is returned).
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from awdcli.kernels import allocating_kernel, allocating_kernel_inline, kernel, kernel_inline
 from awdcli.sim.channels import CH_CLUTCH_CMD
 from awdcli.sim.model import (
     DD_CLUTCH_LOCKED,
@@ -96,7 +96,7 @@ SPIN_SAFETY = 1.05  # factor on the spin stiffness computed at the step's start 
 N_LOG_COLS = 4
 
 
-@numba.njit(cache=True)
+@kernel
 def substeps(x, P, dt):
     """The stiffness bound's count ``n_b`` of RK4 sub-steps for a step ``dt`` at state ``x``
     (module docstring): 1 where no wheel is slow enough to need its stiffness; the loop sizes
@@ -114,7 +114,7 @@ def substeps(x, P, dt):
     return n
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def spin_threshold(dt):
     """``dd[DD_SPIN_EST]`` for a step of ``dt`` [s]: the ``g(v) / J`` [s/(kg m^3)] of
     :func:`substeps` above which a wheel's bound asks for sub-steps, and its spin stiffness
@@ -122,7 +122,7 @@ def spin_threshold(dt):
     return LAMBDA_H / (dt * STIFF_K)
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def spin_substeps(dd, P, dt):
     """Sub-steps of a step of ``dt`` from the wheels' spin stiffnesses ``dd[DD_SPIN_STIFF + i]``
     computed at its start (module docstring), 1 to ``MAX_SUBSTEPS``."""
@@ -138,7 +138,7 @@ def spin_substeps(dd, P, dt):
     return n
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def _log_event(log, n_log, t, flags, dd):
     """Append ``(t, flags, gear, clutch locked)`` to the event log if it has room; the new
     count (it goes on counting beyond the log's rows, so the caller can report the events
@@ -151,7 +151,7 @@ def _log_event(log, n_log, t, flags, dd):
     return n_log + 1
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def _rk4_step(t, h, x, dd, P, k1, k2, k3, k4, xt, chw, evw):
     """One classic RK4 step of ``h`` from ``(t, x)`` with ``k1 = f(t, x)`` given (in place)."""
     n = x.shape[0]
@@ -169,7 +169,7 @@ def _rk4_step(t, h, x, dd, P, k1, k2, k3, k4, xt, chw, evw):
         x[k] += h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
 
 
-@numba.njit(cache=True)
+@allocating_kernel
 def rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log, start_modes):
     """Advance ``x``/``dd`` by up to ``n_steps`` RK4 steps of ``dt`` from step ``i0``.
 
@@ -219,7 +219,7 @@ def rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, lo
     return res
 
 
-@numba.njit(cache=True, inline="always")
+@allocating_kernel_inline
 def _rk4_chunk(t0, i0, dt, n_steps, x, dd, P, rec_every, T_rec, CH_rec, n_rec, log, n_log, start_modes):
     """:func:`rk4_chunk` without switching the warm start and without resetting
     ``dd[DD_SKIP_AUDIT]`` on return."""

@@ -75,9 +75,9 @@ from __future__ import annotations
 
 from typing import Any, NamedTuple
 
-import numba
 import numpy as np
 
+from awdcli.kernels import allocating_kernel, kernel, kernel_inline
 from awdcli.drivetrain import kernel as dtk
 from awdcli.drivetrain.topology import N_WHEEL
 from awdcli.sim.driver import (
@@ -165,7 +165,8 @@ _W_TOW = _W_AUX + N_CHASSIS_AUX
 _W_ROT = _W_TOW + 6
 _W_SPIN_IN = _W_ROT + 9
 _W_SPIN = _W_SPIN_IN + 20
-_W_DT = _W_SPIN + N_WARM + T.N_OUT
+_W_AUDIT = _W_SPIN + N_WARM + T.N_OUT
+_W_DT = _W_AUDIT + 8
 
 
 class SimParams(NamedTuple):
@@ -225,22 +226,23 @@ class SimParams(NamedTuple):
     stop_mode: int
     stop_slip: float
     stop_after: float
+    wk: np.ndarray
 
 
-@numba.njit(cache=True)
+@kernel
 def _zero_row(out):
     for k in range(T.N_OUT):
         out[k] = 0.0
 
 
-@numba.njit(cache=True)
+@kernel
 def _skip_audit_channels(ch):
     """The energy-audit powers and the chassis energy of a row that is not recorded: NaN."""
     for k in range(C.CH_P_CONTACT, C.CH_E_CHASSIS + 1):
         ch[k] = np.nan
 
 
-@numba.njit(cache=True)
+@kernel
 def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, reaction_Nm,
                     tyre_out, fb, P, locked, chdt, ch):
     """Fill the energy-audit channels (:mod:`awdcli.sim.channels`).
@@ -254,7 +256,7 @@ def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, reaction_
     """
     veh = P.veh
     p, q, r = xc[9], xc[10], xc[11]
-    R = np.empty((3, 3))
+    R = P.wk[_W_ROT:_W_ROT + 9].reshape((3, 3))
     rotation_matrix(xc[3], xc[4], xc[5], R)
     wn = R[2, 0] * p + R[2, 1] * q + R[2, 2] * r
     pc = 0.0
@@ -267,8 +269,8 @@ def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, reaction_
         prr += tyre_out[i, T.RR_TOTAL] * abs(vx[i])
         prc += reaction_Nm[i] * (np.sin(steer[i]) * p - np.cos(steer[i]) * q)
     # dampers: the suspension force less its spring part, times the compression rate
-    Z = np.empty(4)
-    dZ = np.empty(4)
+    Z = P.wk[_W_AUDIT:_W_AUDIT + 4]
+    dZ = P.wk[_W_AUDIT + 4:_W_AUDIT + 8]
     corner_points(xc[2], R, xc[6:12], veh, Z, dZ)
     pd = 0.0
     for i in range(4):
@@ -295,7 +297,7 @@ def _audit_channels(xc, vx, vy, omega, steer, Fx, Fy, Fz, Mz, tyre_Nm, reaction_
     ch[C.CH_E_CHASSIS] = chassis_energy(xc, veh, P.grade, P.camber)
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def spin_rate(u, omega, tyre, v_eps):
     """``g(v) / J`` [s/(kg m^3)] of a wheel turning at ``omega`` [rad/s] on a vehicle at ``u``
     [m/s]: ``g(v) = v / (v^2 + v_eps^2)`` with ``v`` the larger of the vehicle and tread speeds,
@@ -305,26 +307,28 @@ def spin_rate(u, omega, tyre, v_eps):
     return v / (v * v + v_eps * v_eps) / tyre.inertia
 
 
-@numba.njit(cache=True)
+@kernel
 def _spin_slope(spin_in, vx, vy, w, m_w, soil, tyre, topt, warm, wk):
     """Slope ``d(M_drive)/d omega`` [N m s/rad] of one wheel's soil torque at spin speed ``w``
     [rad/s] by a forward difference of its tyre model (``spin_in`` the wheel's contact inputs
     of :func:`rhs`; ``m_w`` the torque at ``w`` [N m], NaN when not known), from copies of its
     warm-start row ``warm`` so that the row itself is kept."""
     wcopy = wk[_W_SPIN:_W_SPIN + N_WARM]
-    row2 = wk[_W_SPIN + N_WARM:_W_DT]
+    row2 = wk[_W_SPIN + N_WARM:_W_AUDIT]
     pen, pen_rate, rd, rp, rn = spin_in[0], spin_in[1], spin_in[2], spin_in[3], spin_in[4]
     if not np.isfinite(m_w):
-        wcopy[:] = warm
+        for k in range(N_WARM):
+            wcopy[k] = warm[k]
         wheel_position_warm(pen, pen_rate, vx, vy, w, rd, rp, rn, soil, tyre, topt, wcopy, row2)
         m_w = row2[T.DRIVE_TORQUE]
     d = SPIN_FD_REL * max(abs(w), 1.0)
-    wcopy[:] = warm
+    for k in range(N_WARM):
+        wcopy[k] = warm[k]
     wheel_position_warm(pen, pen_rate, vx, vy, w + d, rd, rp, rn, soil, tyre, topt, wcopy, row2)
     return (row2[T.DRIVE_TORQUE] - m_w) / d
 
 
-@numba.njit(cache=True)
+@kernel
 def _spin_stiffness(u, vx, vy, omega, tyre_out, spin_in, dxdt, spin_est, dd, P, wk):
     """``dd[DD_SPIN_STIFF + i]``: the spin stiffness [N m s/rad] of each wheel whose ``g(v) / J``
     exceeds ``spin_est`` (module docstring), 0 for the others."""
@@ -351,7 +355,7 @@ def _spin_stiffness(u, vx, vy, omega, tyre_out, spin_in, dxdt, spin_est, dd, P, 
         dd[DD_SPIN_STIFF + i] = stiff
 
 
-@numba.njit(cache=True)
+@kernel
 def rhs(t, x, dd, P, dx, ch, ev):
     """Time derivative of the vehicle state, output channels and event values.
 
@@ -374,7 +378,7 @@ def rhs(t, x, dd, P, dx, ch, ev):
     veh = P.veh
     xc = x[0:N_CHASSIS_STATE]
     xdt = x[IX_DT:IX_DT + P.n_dt]
-    wk = np.empty(_W_DT + P.n_dt)  # scratch (one allocation, views below)
+    wk = P.wk
     vec = wk[_W_VEC:_W_POS].reshape((N_W_VEC, 4))
     omega, steer, vx, vy = vec[0], vec[1], vec[2], vec[3]
     Fx, Fy, Mz, Fz = vec[4], vec[5], vec[6], vec[7]
@@ -583,7 +587,7 @@ def rhs(t, x, dd, P, dx, ch, ev):
         ev[EV_STOP] = min(ev[EV_STOP], (uu - crawl) / STOP_SPEED_SCALE)
 
 
-@numba.njit(cache=True)
+@allocating_kernel
 def rhs_eval(t, x, dd, P, nch):
     """:func:`rhs` returning new arrays ``(dx, ch, ev)``."""
     dx = np.empty(x.shape[0])

@@ -26,9 +26,9 @@ physical condition.
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from awdcli.kernels import allocating_kernel, allocating_kernel_inline, kernel, kernel_inline
 from awdcli.drivetrain import kernel as dtk
 from awdcli.drivetrain.modes import project_speeds
 from awdcli.drivetrain.topology import N_SHAFTS
@@ -61,7 +61,7 @@ FLAG_UNIT = 32
 FLAG_LOAD = 64
 
 
-@numba.njit(cache=True)
+@kernel
 def project_driveline(x, P, gear, locked):
     """Project the driveline speeds of ``x`` (in place) onto the constraints of a mode.
 
@@ -81,7 +81,7 @@ def project_driveline(x, P, gear, locked):
     project_speeds(x[IX_DT:IX_DT + P.n_massive], gear, locked, P.net)
 
 
-@numba.njit(cache=True)
+@kernel
 def driver_gear(t, dd, P):
     """Gear the driver selects at time ``t`` [-]."""
     if P.drv.use_gear_table:
@@ -89,7 +89,7 @@ def driver_gear(t, dd, P):
     return int(dd[DD_GEAR])
 
 
-@numba.njit(cache=True, inline="always")
+@allocating_kernel_inline
 def stuck_margin(t, x, dd, P, nch):
     """Static capacity minus the torque a stuck clutch would transmit at ``(t, x)`` [N m]."""
     xs = x.copy()
@@ -104,7 +104,7 @@ def stuck_margin(t, x, dd, P, nch):
     return ev[EV_CLUTCH]
 
 
-@numba.njit(cache=True)
+@kernel
 def clutch_crossing(x, dd, P, dx, h, clutch_cmd):
     """Time within a step ``h`` [s] at which a slipping clutch's slip is predicted to cross zero.
 
@@ -125,7 +125,7 @@ def clutch_crossing(x, dd, P, dx, h, clutch_cmd):
     return -s / ds
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def try_stick(t, x, dd, P, nch):
     """Stick a slipping clutch at ``(t, x)`` if the stuck mode's margin is >= 0 (eq. 4.82-4.83).
 
@@ -140,7 +140,7 @@ def try_stick(t, x, dd, P, nch):
     return False
 
 
-@numba.njit(cache=True)
+@kernel
 def update_unit_modes(x, ch, visco, P):
     """Switch the visco-lock units' hump modes at state ``x`` with channel row ``ch``."""
     if visco is None:
@@ -157,7 +157,7 @@ def update_unit_modes(x, ch, visco, P):
     return changed
 
 
-@numba.njit(cache=True)
+@allocating_kernel
 def update_modes(t, x, dd, P, nch):
     """Apply the discrete transitions at ``(t, x)``; returns bit flags of what changed.
 
@@ -171,7 +171,7 @@ def update_modes(t, x, dd, P, nch):
     return flags
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def update_modes_into(t, x, dd, P, dx, ch, ev):
     """:func:`update_modes` with caller-provided ``rhs`` buffers ``dx``, ``ch``, ``ev``.
 

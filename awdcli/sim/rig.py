@@ -25,10 +25,10 @@ import math
 import time
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 import pandas as pd
 
+from awdcli.kernels import allocating_kernel, kernel
 from awdcli.config.units import RPM
 from awdcli.errors import SimulationError
 from awdcli.visco.hump import xi_stop
@@ -113,7 +113,7 @@ class RigResult:
     meta: dict = field(default_factory=dict)
 
 
-@numba.njit(cache=True)
+@kernel
 def _speed(t, pt, pw):
     """Profile speed [rad/s] at time ``t`` [s] (piecewise linear through ``pt`` [s], ``pw`` [rad/s])."""
     n = pt.size
@@ -132,13 +132,13 @@ _D0 = 1.0e-3
 """First step of the drive-speed search [rad/s] (about one 1 ms step of the thesis ramp)."""
 
 
-@numba.njit(cache=True)
+@kernel
 def _excess(u, sign, x, p, limit, dx, ch):
     """Unit torque magnitude over the drive limit [N m] at the drive speed ``sign * u`` [rad/s]."""
     return abs(unit_rhs(sign * u, x, p, dx, ch)) - limit
 
 
-@numba.njit(cache=True)
+@kernel
 def _root(lo, f_lo, hi, f_hi, sign, x, p, limit, dx, ch):
     """Illinois regula falsi for ``_excess = 0`` in ``[lo, hi]`` with ``f_lo <= 0 < f_hi`` (either order) [rad/s]."""
     side = 0
@@ -163,7 +163,7 @@ def _root(lo, f_lo, hi, f_hi, sign, x, p, limit, dx, ch):
     return w
 
 
-@numba.njit(cache=True)
+@kernel
 def _descend(u, f, u_cap, sign, x, p, limit, dx, ch):
     """From a speed ``u`` [rad/s] where the unit takes more than the limit (``f > 0``), the first
     speed below it where it takes exactly the limit (the lower edge of that band) [rad/s]."""
@@ -184,7 +184,7 @@ def _descend(u, f, u_cap, sign, x, p, limit, dx, ch):
         d = min(2.0 * d, 0.1 * u_cap + _D0)
 
 
-@numba.njit(cache=True)
+@kernel
 def _drive_speed(w_ref, w_from, x, p, limit, dx, ch):
     """Speed the drive delivers [rad/s] at the unit state ``x``, reached from ``w_from`` [rad/s].
 
@@ -228,7 +228,7 @@ def _drive_speed(w_ref, w_from, x, p, limit, dx, ch):
         d = min(2.0 * d, 0.1 * u_ref + _D0)
 
 
-@numba.njit(cache=True)
+@kernel
 def _stage(x, k_prev, h, w_ref, w_from, p, limit, xt, k_out, ch):
     """One Runge-Kutta stage: ``k_out = f(x + h k_prev)`` at the drive speed for ``w_ref``
     reached from ``w_from`` [rad/s]."""
@@ -238,7 +238,7 @@ def _stage(x, k_prev, h, w_ref, w_from, p, limit, xt, k_out, ch):
     unit_rhs(w, xt, p, k_out, ch)
 
 
-@numba.njit(cache=True)
+@kernel
 def _plate_rate(w, x, k1, p, xt, dx, ch):
     """Relaxation rate of the plate position ``|d(dxi/dt)/dxi|`` [1/s] at the drive speed ``w``
     [rad/s] and the state ``x`` with its derivatives ``k1`` (0 outside the shear mode of the full
@@ -257,7 +257,7 @@ def _plate_rate(w, x, k1, p, xt, dx, ch):
     return abs(dx[X_PLATE] - k1[X_PLATE]) / eps
 
 
-@numba.njit(cache=True)
+@allocating_kernel
 def _integrate(x0, p, pt, pw, dt, n_steps, every, out, ch_order, limit, rate_h, max_sub, stop_at_limit, lim_out):
     """RK4 over ``n_steps`` steps of ``dt`` [s] from the state ``x0``, each split into sub-steps.
 

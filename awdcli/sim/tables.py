@@ -9,11 +9,11 @@ call them.
 
 from __future__ import annotations
 
-import numba
 import numpy as np
+from awdcli.kernels import kernel
 
 
-@numba.njit(cache=True)
+@kernel
 def table_linear(t: float, times: np.ndarray, values: np.ndarray) -> float:
     """Piecewise-linear value of a time table at ``t``.
 
@@ -47,7 +47,7 @@ def table_linear(t: float, times: np.ndarray, values: np.ndarray) -> float:
     return values[i] + (values[i + 1] - values[i]) * (t - t0) / (t1 - t0)
 
 
-@numba.njit(cache=True)
+@kernel
 def table_hold(t: float, times: np.ndarray, values: np.ndarray) -> float:
     """Zero-order-hold value of a time table at ``t`` (used for the gear).
 

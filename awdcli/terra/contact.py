@@ -98,13 +98,14 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from awdcli.kernels import kernel, kernel_inline
 from awdcli.terra import columns as C
 from awdcli.terra.slip import slip_state
 from awdcli.terra.soil import _shear_factor, loading_pressure, plastic_shift, sinkage_modulus
-from awdcli.terra.params import N_WARM, WARM_ON, WARM_S, WARM_SLOPE, WARM_VALID
+from awdcli.terra.params import (N_CONTACT_NODE_VALUES, N_CONTACT_SCALARS, N_WARM, WARM_ON, WARM_S,
+                                 WARM_SLOPE, WARM_VALID)
 from awdcli.terra.tyre_law import radial_stiffness, tyre_deflection, tyre_force_cz
 from awdcli.terra.tyre_mode import (elastic_weight, flat_equivalent_deflection,
                                     rigid_ground_pressure, tyre_ground_pressure)
@@ -123,20 +124,20 @@ _A_THIN = 3
 _A_THOUT = 4
 _A_PMAX = 5
 _A_ZEL = 6
-_N_A = 7
+_N_A = N_CONTACT_SCALARS
 # per-node values stored after the _N_A scalars when the scratch array is long enough
 # (:func:`_scratch`): angle [rad], weight [rad], sin, cos [-], pressure [Pa]
-_N_NODE_VALS = 5
+_N_NODE_VALS = N_CONTACT_NODE_VALUES
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def _scratch_size(nodes, nodes_el):
     """Length of a :func:`_scratch` array: the scalars and the values of every node of the
     loading zone (``nodes``) and the elastic zone (``nodes_el``)."""
     return _N_A + _N_NODE_VALS * (nodes.shape[0] + nodes_el.shape[0])
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def _zone_nodes(zone, nodes, weights, nodes_el, weights_el):
     """Gauss nodes and weights of ``zone`` (0 loading, 1 elastic) and the index of its first
     node among the stored node values."""
@@ -145,14 +146,14 @@ def _zone_nodes(zone, nodes, weights, nodes_el, weights_el):
     return nodes_el, weights_el, nodes.shape[0]
 
 
-@numba.njit(cache=True)
+@kernel_inline
 def _scratch(opts):
     """Scratch array of :func:`_soil_integrals` with room for the per-node values of the
-    options ``opts`` (:class:`awdcli.terra.params.TerraOptions`)."""
-    return np.empty(_scratch_size(opts.nodes, opts.nodes_el))
+    options ``opts`` (:class:`awdcli.terra.params.TerraOptions`): the options' work space."""
+    return opts.scratch
 
 
-@numba.njit(cache=True)
+@kernel
 def _geometry_radius(s: float, hr: float, radius: float) -> float:
     """Substitution-circle radius Rs [m] (eq. 3.24-3.25)."""
     if s >= hr:
@@ -161,7 +162,7 @@ def _geometry_radius(s: float, hr: float, radius: float) -> float:
     return (xe2 + s * s) / (2.0 * s)
 
 
-@numba.njit(cache=True)
+@kernel
 def _bekker_rigid_sinkage(fz: float, width: float, k: float, n: float, radius: float) -> float:
     """Bekker's closed-form rigid-wheel sinkage [m] (eq. 3.12).
 
@@ -171,7 +172,7 @@ def _bekker_rigid_sinkage(fz: float, width: float, k: float, n: float, radius: f
         2.0 / (2.0 * n + 1.0))  # eq. 3.12
 
 
-@numba.njit(cache=True)
+@kernel
 def _zone_span(zone: int, th_in: float, th_out: float) -> float:
     """Angular span [rad] of the loading zone (0, entry to bottom) or elastic zone (1)."""
     if zone == 0:
@@ -179,7 +180,7 @@ def _zone_span(zone: int, th_in: float, th_out: float) -> float:
     return th_out - _HALF_PI
 
 
-@numba.njit(cache=True)
+@kernel
 def _contour_point(zone, t, w, th_in, th_out, rs, sin_in, zel, k, n, cb, z_r, p_pre, z_shift):
     """One quadrature node of the contact contour.
 
@@ -206,7 +207,7 @@ def _contour_point(zone, t, w, th_in, th_out, rs, sin_in, zel, k, n, cb, z_r, p_
     return th, span * w, st, p
 
 
-@numba.njit(cache=True)
+@kernel
 def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights,
                     nodes_el, weights_el, acc):
     """Soil reaction of the contact for the sinkage ``s`` [m] below the rut bottom ``z_r`` [m].
@@ -271,14 +272,14 @@ def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound
     acc[_A_ZEL] = zel
 
 
-@numba.njit(cache=True)
+@kernel
 def _ab_factor(g: float, g_kept: float) -> float:
     """Anderson-Bjoerck scaling [-] of the retained end's value ``g_kept`` after step ``g``."""
     m = 1.0 - g / g_kept
     return m if m > 0.0 else 0.5
 
 
-@numba.njit(cache=True)
+@kernel
 def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, tol, radius,
               width, tyre, cz, k, n, cb, z_r, p_pre, z_shift, rebound, nodes, weights, nodes_el,
               weights_el, acc, opts, p_gcr):
@@ -356,7 +357,7 @@ def _illinois(target_kind, hr_or_f, fz_target, s_max, s_lo, g_lo, s_hi, g_hi, to
     return s, it, slope
 
 
-@numba.njit(cache=True)
+@kernel
 def _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc, p_gcr):
     """g(s) = Fz_soil(s; hr) - F_tyre(hr - s) [N] of the position-driven equilibrium (or
     :func:`_tyre_gap` with the mode switch or the curved-contact correction); fills ``acc``
@@ -369,7 +370,7 @@ def _position_g(s, hr, radius, tyre, cz, k, soil, z_r, p_pre, z_shift, opts, acc
     return acc[_A_FZ] - tyre_force_cz(hr - s, cz, tyre.a2, tyre.b2)
 
 
-@numba.njit(cache=True)
+@kernel
 def _tyre_gap(s, hr, tyre, cz, k, n, p_gcr, opts, acc):
     """Position-driven residual [N] with the mode switch and/or the curved-contact correction
     (:mod:`awdcli.terra.tyre_mode`): ``cz (w f_hard(Fz_soil) - f_eq)``, the tyre's deflection
@@ -390,7 +391,7 @@ def _tyre_gap(s, hr, tyre, cz, k, n, p_gcr, opts, acc):
     return cz * (f_t - f_geo)
 
 
-@numba.njit(cache=True)
+@kernel
 def _curved_bottom_deflection(s, f_flat, radius):
     """Bottom deflection f [m] whose curved contact at sinkage ``s`` [m] below the rut bottom
     has the flat-equivalent deflection ``f_flat`` [m] (inverse of
@@ -412,7 +413,7 @@ def _curved_bottom_deflection(s, f_flat, radius):
     return 0.5 * (lo + hi)
 
 
-@numba.njit(cache=True)
+@kernel
 def _position_sinkage(hr, radius, tyre, k, soil, z_r, p_pre, z_shift, opts, acc, warm):
     """Sinkage s [m] below the rut bottom at which soil and tyre carry the same vertical
     force, for the hub penetration ``hr`` [m] below the rut bottom; ``acc`` holds the soil
@@ -503,7 +504,7 @@ def _position_sinkage(hr, radius, tyre, k, soil, z_r, p_pre, z_shift, opts, acc,
     return s
 
 
-@numba.njit(cache=True)
+@kernel
 def warm_start(warm, on):
     """Switch the warm start of the position-driven equilibrium on or off for every row of
     ``warm`` (:data:`awdcli.terra.params.TerraOptions.warm`) and forget the stored solutions.
@@ -518,14 +519,14 @@ def warm_start(warm, on):
         warm[r, WARM_VALID] = 0.0
 
 
-@numba.njit(cache=True)
+@kernel
 def _clear(out):
     """Zero the output row ``out``."""
     for q in range(out.shape[0]):
         out[q] = 0.0
 
 
-@numba.njit(cache=True)
+@kernel
 def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f,
             soil, tyre, opts, k, z_r, p_pre, z_shift, acc, acc_valid, out):
     """Shear, forces and rut state once the vertical equilibrium (s, f) is known.
@@ -681,7 +682,7 @@ def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f
     out[C.SUBST_RADIUS] = rs
 
 
-@numba.njit(cache=True)
+@kernel
 def _no_contact(rut_depth, rut_pressure, rut_passes, vx, vy, omega, tyre, opts, out):
     """Output row of a wheel in the air: no forces, slip [-] and slip angle [rad] from the hub
     velocity [m/s] and spin [rad/s], the rut state (depth [m], pressure [Pa]) passed on."""
@@ -698,7 +699,7 @@ def _no_contact(rut_depth, rut_pressure, rut_passes, vx, vy, omega, tyre, opts, 
     out[C.THETA_EXIT] = 0.0
 
 
-@numba.njit(cache=True)
+@kernel
 def _rut_terms(rut_depth, rut_pressure, soil, tyre, opts):
     """Bekker modulus k [N/m^(n+2)], rut bottom [m], pre-compaction pressure [Pa] and plastic
     shift [m] for the rut (depth [m], pressure [Pa]) left by the wheel ahead (eq. 3.20-3.21)."""
@@ -714,7 +715,7 @@ def _rut_terms(rut_depth, rut_pressure, soil, tyre, opts):
     return k, z_r, p_pre, z_shift
 
 
-@numba.njit(cache=True)
+@kernel
 def wheel_position(pen_m, pen_rate_mps, vx_mps, vy_mps, omega_radps, rut_depth_m,
                    rut_pressure_pa, rut_passes, soil, tyre, opts, out):
     """Position-driven tyre-soil contact of one wheel; fills ``out`` (length ``N_OUT``).
@@ -733,10 +734,10 @@ def wheel_position(pen_m, pen_rate_mps, vx_mps, vy_mps, omega_radps, rut_depth_m
     out : float64 array of length :data:`awdcli.terra.columns.N_OUT` (filled)
     """
     wheel_position_warm(pen_m, pen_rate_mps, vx_mps, vy_mps, omega_radps, rut_depth_m,
-                        rut_pressure_pa, rut_passes, soil, tyre, opts, np.empty(0), out)
+                        rut_pressure_pa, rut_passes, soil, tyre, opts, opts.scratch[:0], out)
 
 
-@numba.njit(cache=True)
+@kernel
 def wheel_position_warm(pen_m, pen_rate_mps, vx_mps, vy_mps, omega_radps, rut_depth_m,
                         rut_pressure_pa, rut_passes, soil, tyre, opts, warm, out):
     """:func:`wheel_position` with the warm-start row ``warm`` of this wheel
@@ -767,7 +768,7 @@ def wheel_position_warm(pen_m, pen_rate_mps, vx_mps, vy_mps, omega_radps, rut_de
             out)
 
 
-@numba.njit(cache=True)
+@kernel
 def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, rut_passes,
                soil, tyre, opts, out):
     """Load-driven tyre-soil contact of one wheel (steady state); fills ``out``.

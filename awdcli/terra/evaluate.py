@@ -6,22 +6,22 @@
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from awdcli.kernels import kernel
 from awdcli.terra.columns import N_OUT
 from awdcli.terra.contact import wheel_load, wheel_position
 from awdcli.terra.params import SoilParams, TerraOptions, TyreParams
 
 
-@numba.njit(cache=True)
+@kernel
 def _loop_load(fz, vx, vy, om, rd, rp, rn, soil, tyre, opts, out):
     """:func:`wheel_load` over flat arrays (load [N], hub velocity [m/s], spin [rad/s], rut)."""
     for m in range(fz.shape[0]):
         wheel_load(fz[m], vx[m], vy[m], om[m], rd[m], rp[m], rn[m], soil, tyre, opts, out[m])
 
 
-@numba.njit(cache=True)
+@kernel
 def _loop_position(pen, rate, vx, vy, om, rd, rp, rn, soil, tyre, opts, out):
     """:func:`wheel_position` over flat arrays (penetration [m], its rate [m/s], ...)."""
     for m in range(pen.shape[0]):

@@ -102,13 +102,20 @@ SLIP_SINKAGE_DELTA = 0.25
 MODE_BAND = 0.1
 
 
+#: The contact's work space (``TerraOptions.scratch``): its scalars, and the values stored for
+#: each Gauss node of the loading and the elastic zone (:mod:`awdcli.terra.contact`).
+N_CONTACT_SCALARS = 7
+N_CONTACT_NODE_VALUES = 5
+
+
 class TerraOptions(NamedTuple):
     """Model options.
 
     ``warm`` is scratch, not an option: one row of warm-start slots per wheel (``WARM_*``)
     for :func:`awdcli.terra.contact.wheel_position_warm`.  :func:`make_options` gives every
     options tuple its own rows; warm starts stay off until a caller switches them on
-    (:func:`awdcli.terra.contact.warm_start`).
+    (:func:`awdcli.terra.contact.warm_start`).  ``scratch`` is the work space of one wheel's
+    evaluation (its values mean nothing between calls).
     """
 
     rigid: bool = False         #: rigid wheel (3.11-3.16) instead of the elastic tyre
@@ -128,6 +135,7 @@ class TerraOptions(NamedTuple):
     curved_contact: bool = False  #: curved-contact correction of the tyre reaction (3.2.3.2)
     nodes_el: np.ndarray = np.zeros(0)    #: Gauss-Legendre nodes on [0, 1] of the elastic zone behind the bottom
     weights_el: np.ndarray = np.zeros(0)  #: their weights [-]
+    scratch: np.ndarray = np.zeros(N_CONTACT_SCALARS)  #: work space of the contact
 
 
 def gauss_nodes(n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -180,7 +188,8 @@ def make_options(rigid: bool = False, wong_reece: bool = False, c1: float = 0.43
                         warm=np.zeros((N_WARM_SLOTS, N_WARM)), rebound=bool(rebound),
                         slip_sinkage_delta=float(slip_sinkage_delta),
                         mode_switch=bool(mode_switch), mode_band=float(mode_band),
-                        curved_contact=bool(curved_contact), nodes_el=xe, weights_el=we)
+                        curved_contact=bool(curved_contact), nodes_el=xe, weights_el=we,
+                        scratch=np.zeros(N_CONTACT_SCALARS + N_CONTACT_NODE_VALUES * (x.size + xe.size)))
 
 
 # --------------------------------------------------------------------------- from_config

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import numba
+from awdcli.kernels import kernel
 
 
-@numba.njit(cache=True)
+@kernel
 def slip_state(vx: float, omega: float, r_d: float, v_eps: float) -> tuple[float, float]:
     """Direction of travel (+1 forward, -1 reverse) and slip in [-1, 1] (eq. 3.37).
 

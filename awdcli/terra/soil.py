@@ -26,6 +26,7 @@ import math
 
 import numba
 import numpy as np
+from awdcli.kernels import kernel
 
 #: shear law selectors (``SoilParams.shear_law``)
 SHEAR_JANOSI_HANAMOTO = 0
@@ -37,13 +38,13 @@ SINKAGE_REECE = 1
 _E_FACTOR = 1.0 - math.exp(-1.0)
 
 
-@numba.njit(cache=True)
+@kernel
 def bekker_modulus(b: float, kc: float, kphi: float) -> float:
     """Combined Bekker modulus ``k = kc/b + kphi`` [N/m^(n+2)] for a plate/tyre of width ``b`` [m]."""
     return kc / b + kphi  # eq. 3.1
 
 
-@numba.njit(cache=True)
+@kernel
 def sinkage_modulus(b: float, law: int, kc: float, kphi: float, k1: float, k2: float,
                     n: float) -> float:
     """Modulus k [N/m^(n+2)] of p = k z^n for a plate/tyre of width ``b`` [m].
@@ -112,7 +113,7 @@ def limited_shear_strength(p, c, phi, mu):
     return t_mc if t_mc < t_ad else t_ad  # eq. 3.52
 
 
-@numba.njit(cache=True)
+@kernel
 def _shear_factor(j: float, k: float, law: int, kr: float, kw: float) -> float:
     """Shear mobilisation factor tau/tau_max for displacement magnitude j >= 0 [m]."""
     if law == SHEAR_WONG_HUMPED:
@@ -123,7 +124,7 @@ def _shear_factor(j: float, k: float, law: int, kr: float, kw: float) -> float:
     return 1.0 - math.exp(-j / k)  # eq. 3.9
 
 
-@numba.njit(cache=True)
+@kernel
 def signed_shear(j: float, tau_max: float, k: float, law: int, kr: float, kw: float) -> float:
     """Shear stress [Pa] at signed shear displacement ``j`` [m] (odd in ``j``).
 
@@ -169,7 +170,7 @@ def elastic_rebound(p_max, cb):
     return p_max / cb  # eq. 3.19
 
 
-@numba.njit(cache=True)
+@kernel
 def loading_pressure(z: float, k: float, n: float, cb: float, z_rut: float, p_pre: float,
                      z_shift: float) -> float:
     """Pressure [Pa] at depth ``z`` [m] below the undisturbed surface while the soil is loaded.
@@ -193,7 +194,7 @@ def loading_pressure(z: float, k: float, n: float, cb: float, z_rut: float, p_pr
     return k * zp ** n  # eq. 3.1 / 3.31
 
 
-@numba.njit(cache=True)
+@kernel
 def plastic_shift(k: float, n: float, cb: float, z_rut: float, p_pre: float) -> float:
     """Depth offset [m] of the plastic branch so that it continues the elastic reloading line.
 

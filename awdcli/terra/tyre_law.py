@@ -16,10 +16,10 @@ bottoms [m], ``b2`` bottoming stiffness [N/m].  For the 205R16 (10 kN/m, 40 mm, 
 
 from __future__ import annotations
 
-import numba
+from awdcli.kernels import kernel
 
 
-@numba.njit(cache=True)
+@kernel
 def radial_stiffness(p_pa: float, a1: float, b1: float, b3: float, p_max: float) -> float:
     """Radial stiffness c_z [N/m] at inflation pressure ``p_pa`` [Pa]."""
     r = p_pa / p_max
@@ -28,7 +28,7 @@ def radial_stiffness(p_pa: float, a1: float, b1: float, b3: float, p_max: float)
     return a1 + b1 * r ** b3
 
 
-@numba.njit(cache=True)
+@kernel
 def tyre_force(d: float, p_pa: float, a1: float, a2: float, b1: float, b2: float, b3: float,
                p_max: float) -> float:
     """Tyre vertical force [N] at radial deflection ``d`` [m] (zero for ``d <= 0``)."""
@@ -37,7 +37,7 @@ def tyre_force(d: float, p_pa: float, a1: float, a2: float, b1: float, b2: float
     return tyre_force_cz(d, radial_stiffness(p_pa, a1, b1, b3, p_max), a2, b2)
 
 
-@numba.njit(cache=True)
+@kernel
 def tyre_force_cz(d: float, cz: float, a2: float, b2: float) -> float:
     """:func:`tyre_force` [N] at deflection ``d`` [m] for a known radial stiffness ``cz``
     [N/m] (:func:`radial_stiffness`), rim-bottoming deflection ``a2`` [m] and stiffness
@@ -50,7 +50,7 @@ def tyre_force_cz(d: float, cz: float, a2: float, b2: float) -> float:
     return f
 
 
-@numba.njit(cache=True)
+@kernel
 def tyre_deflection(fz: float, p_pa: float, a1: float, a2: float, b1: float, b2: float,
                     b3: float, p_max: float) -> float:
     """Inverse of :func:`tyre_force`: radial deflection [m] under load ``fz`` [N]."""

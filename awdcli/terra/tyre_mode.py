@@ -37,12 +37,12 @@ from __future__ import annotations
 
 import math
 
-import numba
 
+from awdcli.kernels import kernel
 from awdcli.terra.tyre_law import radial_stiffness
 
 
-@numba.njit(cache=True)
+@kernel
 def tyre_ground_pressure(tyre) -> float:
     """Inflation plus carcass pressure p_i + p_c [Pa] of ``tyre`` (reading in the module doc)."""
     p = tyre.inflation_pressure
@@ -55,7 +55,7 @@ def tyre_ground_pressure(tyre) -> float:
     return p * cz / air
 
 
-@numba.njit(cache=True)
+@kernel
 def rigid_ground_pressure(fz: float, width: float, k: float, n: float, radius: float) -> float:
     """Peak ground pressure [Pa] of Bekker's rigid wheel under ``fz`` [N] (eq. 3.12, 3.1);
     ``width``, ``radius`` [m], ``k`` [N/m^(n+2)], ``n`` [-]."""
@@ -66,7 +66,7 @@ def rigid_ground_pressure(fz: float, width: float, k: float, n: float, radius: f
     return k * z ** n  # eq. 3.1
 
 
-@numba.njit(cache=True)
+@kernel
 def elastic_weight(fz: float, width: float, k: float, n: float, radius: float, p_gcr: float,
                    band: float) -> float:
     """Elastic weight w in [0, 1] of the mode blend at the load ``fz`` [N] (module doc);
@@ -85,7 +85,7 @@ def elastic_weight(fz: float, width: float, k: float, n: float, radius: float, p
     return u * u * (3.0 - 2.0 * u)
 
 
-@numba.njit(cache=True)
+@kernel
 def _segment_area(r: float, half_chord: float, sag: float) -> float:
     """Area [m^2] of the circular segment of radius ``r`` [m] with half chord ``half_chord``
     [m] and sagitta ``sag`` [m] (a series for flat segments, free of cancellation)."""
@@ -99,7 +99,7 @@ def _segment_area(r: float, half_chord: float, sag: float) -> float:
     return r * r * (th - math.sin(th) * math.cos(th))
 
 
-@numba.njit(cache=True)
+@kernel
 def flat_equivalent_deflection(s: float, hr: float, rs: float, radius: float) -> float:
     """Curved-contact correction: hard-road deflection f_eq [m] that cuts the same carcass
     area as the soft-soil contact (module doc).

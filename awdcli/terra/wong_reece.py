@@ -26,14 +26,14 @@ from __future__ import annotations
 
 import math
 
-import numba
 
+from awdcli.kernels import kernel
 from awdcli.terra import columns as C
 from awdcli.terra.slip import slip_state
 from awdcli.terra.soil import signed_shear, sinkage_modulus
 
 
-@numba.njit(cache=True)
+@kernel
 def wong_reece_integrals(theta1, i, radius, width, k, n, c, phi, k_shear, law, kr, kw, c1,
                          c2, nodes, weights):
     """Wong-Reece integrals of a driven rigid wheel.
@@ -90,7 +90,7 @@ def wong_reece_integrals(theta1, i, radius, width, k, n, c, phi, k_shear, law, k
     return br * w_sum, br * dp_sum, br * radius * t_sum, br * h_sum, br * r_sum, p_peak
 
 
-@numba.njit(cache=True)
+@kernel
 def _integrals(theta1, i, k, soil, tyre, opts):
     """:func:`wong_reece_integrals` for entry angle ``theta1`` [rad] and slip ``i`` [-] with
     the parameter tuples; ``k = kc/b + kphi`` [N/m^(n+2)]."""
@@ -99,7 +99,7 @@ def _integrals(theta1, i, k, soil, tyre, opts):
                                 opts.c1, opts.c2, opts.nodes, opts.weights)
 
 
-@numba.njit(cache=True)
+@kernel
 def _fill(theta1, w, dp, tq, thrust, rres, p_peak, i, direction, fade, damping_force, tyre,
           out):
     """Output row from the integrals (forces [N], torque [N m], stress [Pa]), entry angle
@@ -128,7 +128,7 @@ def _fill(theta1, w, dp, tq, thrust, rres, p_peak, i, direction, fade, damping_f
     out[C.SUBST_RADIUS] = tyre.radius
 
 
-@numba.njit(cache=True)
+@kernel
 def _state(vx, omega, tyre, opts):
     """Travel direction (+1/-1), slip [-] (eq. 3.37) and standstill fade [-] from the hub
     speed [m/s] and spin [rad/s]."""
@@ -139,7 +139,7 @@ def _state(vx, omega, tyre, opts):
     return direction, i, fade
 
 
-@numba.njit(cache=True)
+@kernel
 def wong_reece_position(pen_m, pen_rate_mps, vx_mps, omega_radps, soil, tyre, opts, out):
     """Wong-Reece rigid wheel with the hub penetration ``pen_m`` [m] given; fills ``out``."""
     direction, i, fade = _state(vx_mps, omega_radps, tyre, opts)
@@ -152,7 +152,7 @@ def wong_reece_position(pen_m, pen_rate_mps, vx_mps, omega_radps, soil, tyre, op
     out[C.SLIP_ANGLE] = 0.0
 
 
-@numba.njit(cache=True)
+@kernel
 def wong_reece_load(fz_n, vx_mps, omega_radps, soil, tyre, opts, out):
     """Wong-Reece rigid wheel under the vertical load ``fz_n`` [N]; fills ``out``."""
     direction, i, fade = _state(vx_mps, omega_radps, tyre, opts)

@@ -20,10 +20,10 @@ components printed in eq. 4.53 with the ISO signs: downhill backwards and toward
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from awdcli.kernels import kernel
 
 
-@njit(cache=True)
+@kernel
 def rotation_matrix(phi, theta, psi, out):
     """Body-to-road rotation matrix (eq. 4.62).
 
@@ -47,7 +47,7 @@ def rotation_matrix(phi, theta, psi, out):
     out[2, 2] = ct * cf
 
 
-@njit(cache=True)
+@kernel
 def euler_rates(phi, theta, p, q, r, out):
     """Euler-angle rates from body angular velocity (eq. 4.63-4.65).
 
@@ -64,7 +64,7 @@ def euler_rates(phi, theta, p, q, r, out):
     out[2] = qr / np.cos(theta)  # eq. 4.65
 
 
-@njit(cache=True)
+@kernel
 def body_accelerations(vel, force, moment, mass, inertia, inertia_inv, out):
     """Newton-Euler equations of the sprung mass in body axes (eq. 4.1-4.15, 3.84-3.89).
 
@@ -100,7 +100,7 @@ def body_accelerations(vel, force, moment, mass, inertia, inertia_inv, out):
     out[5] = inertia_inv[6] * mx + inertia_inv[7] * my + inertia_inv[8] * mz
 
 
-@njit(cache=True)
+@kernel
 def position_rates(R, vel, out):
     """Velocity of the CG in road axes, ``R (u, v, w)`` (eq. 4.60 differentiated).
 
@@ -114,7 +114,15 @@ def position_rates(R, vel, out):
         out[i] = R[i, 0] * vel[0] + R[i, 1] * vel[1] + R[i, 2] * vel[2]
 
 
-@njit(cache=True)
+@kernel
+def gravity_vector(grade, camber):
+    """Unit gravity vector in road axes (eq. 4.53, ISO signs) as a tuple ``(x, y, z)`` [-]
+    (:func:`gravity_direction`)."""
+    # eq. 4.53: n_G = (sin th_r cos ph_r, -sin ph_r, cos th_r cos ph_r) read in ISO axes
+    return -np.sin(grade) * np.cos(camber), -np.sin(camber), -np.cos(grade) * np.cos(camber)
+
+
+@kernel
 def gravity_direction(grade, camber, out):
     """Unit gravity vector in road axes for a road grade and camber (eq. 4.53, ISO signs).
 
@@ -124,13 +132,10 @@ def gravity_direction(grade, camber, out):
     camber : road camber phi_r, positive raising the left side [rad]
     out : (3,) filled with the unit vector [-]
     """
-    # eq. 4.53: n_G = (sin th_r cos ph_r, -sin ph_r, cos th_r cos ph_r) read in ISO axes
-    out[0] = -np.sin(grade) * np.cos(camber)
-    out[1] = -np.sin(camber)
-    out[2] = -np.cos(grade) * np.cos(camber)
+    out[0], out[1], out[2] = gravity_vector(grade, camber)
 
 
-@njit(cache=True)
+@kernel
 def gravity_force_body(R, mass, g, grade, camber, out):
     """Weight of a mass in body axes: ``m g R^T n_G`` (eq. 4.53).
 
@@ -142,13 +147,12 @@ def gravity_force_body(R, mass, g, grade, camber, out):
     grade, camber : road angles [rad]
     out : (3,) filled with the force [N]
     """
-    n = np.empty(3)
-    gravity_direction(grade, camber, n)
+    n = gravity_vector(grade, camber)
     for i in range(3):
         out[i] = mass * g * (R[0, i] * n[0] + R[1, i] * n[1] + R[2, i] * n[2])
 
 
-@njit(cache=True)
+@kernel
 def aero_drag(u, air_density, drag_coefficient, frontal_area):
     """Longitudinal aerodynamic drag at the CG (eq. 4.55), opposing the forward speed.
 
@@ -167,7 +171,7 @@ def aero_drag(u, air_density, drag_coefficient, frontal_area):
     return -0.5 * air_density * drag_coefficient * frontal_area * u * abs(u)
 
 
-@njit(cache=True)
+@kernel
 def road_height(x, y, grade, camber):
     """Height of the inclined road surface at a point of the level frame (eq. 4.54).
 

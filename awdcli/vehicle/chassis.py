@@ -41,16 +41,24 @@ system; adding ``f / m_s`` and ``J^-1 M`` to the derivative afterwards is only r
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from awdcli.kernels import kernel
 from awdcli.vehicle.body import (
     body_accelerations,
     euler_rates,
-    gravity_direction,
+    gravity_vector,
     position_rates,
     rotation_matrix,
 )
 from awdcli.vehicle.corners import hub_positions, hub_velocities, sprung_loads
+from awdcli.vehicle.params import (
+    N_SCRATCH,
+    SCRATCH_CARRIED,
+    SCRATCH_ENERGY,
+    SCRATCH_KINEMATICS,
+    SCRATCH_LOADED,
+    SCRATCH_PLAIN,
+)
 from awdcli.vehicle.suspension import (
     corner_points,
     static_corner_loads,
@@ -73,7 +81,7 @@ AUX_FLINK = 8
 AUX_ACC = 12
 
 
-@njit(cache=True)
+@kernel
 def _spd_solve(A, b, out):
     """Solve ``A x = b`` for a symmetric positive definite ``A`` by Cholesky (A overwritten)."""
     n = b.shape[0]
@@ -100,7 +108,7 @@ def _spd_solve(A, b, out):
         out[i] = t / A[i, i]
 
 
-@njit(cache=True)
+@kernel
 def carried_body_accelerations(vel, force, moment, R, params, out):
     """Body accelerations with the unsprung masses carried in the road plane (module doc).
 
@@ -121,7 +129,7 @@ def carried_body_accelerations(vel, force, moment, R, params, out):
     p, q, r = vel[3], vel[4], vel[5]
     J = params.inertia_kgm2
     ms = params.sprung_mass_kg
-    wk = np.empty(87)  # scratch (one allocation, views below)
+    wk = params.scratch[SCRATCH_CARRIED:SCRATCH_LOADED]
     A = wk[0:36].reshape((6, 6))
     b = wk[36:42]
     P = wk[42:51].reshape((3, 3))
@@ -194,7 +202,7 @@ def carried_body_accelerations(vel, force, moment, R, params, out):
     _spd_solve(A, b, out)
 
 
-@njit(cache=True)
+@kernel
 def chassis_derivatives(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, grade, camber, params,
                         out_dx, out_aux):
     """Time derivative of the chassis state (eq. 4.1-4.27, 4.29-4.55, 4.60-4.65).
@@ -215,13 +223,15 @@ def chassis_derivatives(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, grade, camb
     out_dx : (20,) filled with the derivative
     out_aux : (15,) filled with the auxiliary outputs
     """
-    z4 = np.zeros(4)
-    z3 = np.zeros(3)
+    z = params.scratch[SCRATCH_PLAIN:N_SCRATCH]
+    z[:] = 0.0
+    z4 = z[0:4]
+    z3 = z[4:7]
     chassis_derivatives_loaded(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, z4, z3, z3, grade,
                                camber, params, out_dx, out_aux)
 
 
-@njit(cache=True)
+@kernel
 def chassis_derivatives_loaded(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, axle_torque,
                                ext_force, ext_moment, grade, camber, params, out_dx, out_aux):
     """Chassis derivative with axle torque reactions and extra loads on the sprung mass.
@@ -246,7 +256,7 @@ def chassis_derivatives_loaded(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, axle
     out_dx : (20,) filled with the derivative
     out_aux : (15,) filled with the auxiliary outputs
     """
-    wk = np.empty(51)  # scratch (one allocation, views below)
+    wk = params.scratch[SCRATCH_LOADED:SCRATCH_KINEMATICS]
     R = wk[0:9].reshape((3, 3))
     Z = wk[9:13]
     dZ = wk[13:17]
@@ -294,7 +304,7 @@ def chassis_derivatives_loaded(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, axle
         out_aux[AUX_FLINK + i] = link[i]
 
 
-@njit(cache=True)
+@kernel
 def chassis_hub_kinematics(x, steer, params, out_vx, out_vy, out_pos):
     """Hub velocities in wheel axes and hub positions for the tyre model (eq. 4.56-4.61).
 
@@ -307,7 +317,7 @@ def chassis_hub_kinematics(x, steer, params, out_vx, out_vy, out_pos):
     out_pos : (4, 3) filled with hub positions in the road frame [m]; the hub vertical speed
         is ``x[IX_DZW:IX_DZW + 4]``
     """
-    R = np.empty((3, 3))
+    R = params.scratch[SCRATCH_KINEMATICS:SCRATCH_ENERGY].reshape((3, 3))
     rotation_matrix(x[3], x[4], x[5], R)
     hub_velocities(R, x[5], x[6:12], steer, params, out_vx, out_vy)
     hub_positions(x[0:3], R, x[12:16], params, out_pos)
@@ -348,7 +358,7 @@ def chassis_rhs(x, steer, Fx_w, Fy_w, Mz_w, Fz_tyre, F_soil, params, grade: floa
     return dx, aux
 
 
-@njit(cache=True)
+@kernel
 def chassis_energy(x, params, grade, camber):
     """Kinetic plus potential energy of body and unsprung masses [J] (compiled).
 
@@ -364,18 +374,16 @@ def chassis_energy(x, params, grade, camber):
     params : VehicleParams
     grade, camber : road angles [rad]
     """
-    R = np.empty((3, 3))
+    wk = params.scratch[SCRATCH_ENERGY:SCRATCH_PLAIN]
+    R = wk[0:9].reshape((3, 3))
     rotation_matrix(x[3], x[4], x[5], R)
-    vel = np.empty(6)
-    for k in range(6):
-        vel[k] = x[6 + k]
+    vel = x[6:12]
     J = params.inertia_kgm2
     p, q, r = vel[3], vel[4], vel[5]
     ke = 0.5 * params.sprung_mass_kg * (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2])
     ke += 0.5 * (p * (J[0] * p + J[1] * q + J[2] * r) + q * (J[3] * p + J[4] * q + J[5] * r)
                  + r * (J[6] * p + J[7] * q + J[8] * r))
-    n = np.empty(3)
-    gravity_direction(grade, camber, n)
+    n = gravity_vector(grade, camber)
     g = params.g_mps2
     pe = -params.sprung_mass_kg * g * (n[0] * x[0] + n[1] * x[1] + n[2] * x[2])
     nb0, nb1, nb2 = R[2, 0], R[2, 1], R[2, 2]
@@ -396,8 +404,8 @@ def chassis_energy(x, params, grade, camber):
         cx = x[0] + R[0, 0] * rx + R[0, 1] * ry + R[0, 2] * rz
         cy = x[1] + R[1, 0] * rx + R[1, 1] * ry + R[1, 2] * rz
         pe -= mu * g * (n[0] * cx + n[1] * cy)
-    Z = np.empty(4)
-    dZ = np.empty(4)
+    Z = wk[9:13]
+    dZ = wk[13:17]
     corner_points(x[2], R, vel, params, Z, dZ)
     for i in range(4):
         si = x[12 + i] - Z[i]

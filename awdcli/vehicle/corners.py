@@ -22,12 +22,12 @@ between hub and roll centre going to the axle's unsprung masses as vertical forc
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
-from awdcli.vehicle.body import aero_drag, gravity_direction
+from awdcli.kernels import kernel
+from awdcli.vehicle.body import aero_drag, gravity_vector
 
 
-@njit(cache=True)
+@kernel
 def hub_velocities(R, psi, vel, steer, params, out_vx, out_vy):
     """Hub forward and lateral velocity in wheel axes (eq. 4.56-4.59).
 
@@ -58,7 +58,7 @@ def hub_velocities(R, psi, vel, steer, params, out_vx, out_vy):
         out_vy[i] = -s * gx + c * gy
 
 
-@njit(cache=True)
+@kernel
 def hub_positions(pos, R, zw, params, out):
     """Hub positions in the road frame (eq. 4.60-4.61).
 
@@ -80,7 +80,7 @@ def hub_positions(pos, R, zw, params, out):
         out[i, 2] = zw[i]
 
 
-@njit(cache=True)
+@kernel
 def _add_point_load(rx, ry, rz, fx, fy, fz, F, M):
     F[0] += fx
     F[1] += fy
@@ -91,7 +91,7 @@ def _add_point_load(rx, ry, rz, fx, fy, fz, F, M):
     M[2] += rx * fy - ry * fx
 
 
-@njit(cache=True)
+@kernel
 def sprung_loads(R, psi, u, steer, Fx_w, Fy_w, Mz_w, F_susp, s_comp, grade, camber, params,
                  out_F, out_M, out_link):
     """Total force and moment on the sprung mass (eq. 4.29-4.33, 4.38-4.52, 4.53, 4.55).
@@ -117,8 +117,7 @@ def sprung_loads(R, psi, u, steer, Fx_w, Fy_w, Mz_w, F_susp, s_comp, grade, camb
         out_M[k] = 0.0
     for i in range(4):
         out_link[i] = 0.0
-    n = np.empty(3)
-    gravity_direction(grade, camber, n)
+    n = gravity_vector(grade, camber)
     g = params.g_mps2
     couple_front = 0.0
     couple_rear = 0.0

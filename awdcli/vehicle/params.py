@@ -79,6 +79,8 @@ class VehicleParams(NamedTuple):
     max_steer_rad : steering lock: the largest road-wheel angle (the inner wheel's) [rad]
     lateral_at_roll_centre : apply lateral forces at the roll centres (see module docstring)
     carry_unsprung : add the unsprung masses' road-plane inertia to the body (module docstring)
+    scratch : (N_SCRATCH,) work space of the chassis kernels (the ``SCRATCH_*`` offsets; its
+        values mean nothing between calls)
     """
 
     g_mps2: float
@@ -110,6 +112,17 @@ class VehicleParams(NamedTuple):
     max_steer_rad: float
     lateral_at_roll_centre: bool
     carry_unsprung: bool
+    scratch: np.ndarray
+
+
+#: Offsets into ``VehicleParams.scratch``: the views of each chassis kernel
+#: (:mod:`awdcli.vehicle.chassis`), disjoint so that a kernel may call another.
+SCRATCH_CARRIED = 0  # carried_body_accelerations: 6x6 system, 3x3 projector, 2 x 3x6
+SCRATCH_LOADED = SCRATCH_CARRIED + 87  # chassis_derivatives_loaded: R and the corner loads
+SCRATCH_KINEMATICS = SCRATCH_LOADED + 51  # chassis_hub_kinematics: R
+SCRATCH_ENERGY = SCRATCH_KINEMATICS + 9  # chassis_energy: R, Z, dZ
+SCRATCH_PLAIN = SCRATCH_ENERGY + 17  # chassis_derivatives: no axle torque, no extra load
+N_SCRATCH = SCRATCH_PLAIN + 7
 
 
 def inertia_tensor(ixx: float, iyy: float, izz: float, ixy: float, ixz: float, iyz: float) -> np.ndarray:
@@ -266,6 +279,7 @@ def make_params(
         max_steer_rad=float(max_steer_rad),
         lateral_at_roll_centre=bool(lateral_at_roll_centre),
         carry_unsprung=bool(carry_unsprung),
+        scratch=np.zeros(N_SCRATCH),
     )
 
 

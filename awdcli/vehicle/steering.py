@@ -20,12 +20,12 @@ steer (eq. 4.77).  ``P_A = 0`` is parallel steer, ``P_A = 1`` full (linearised) 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from awdcli.kernels import kernel
 from awdcli.errors import InputError
 
 
-@njit(cache=True)
+@kernel
 def road_wheel_angles(delta0, track_front, wheelbase, proportion, out):
     """Road-wheel angles of the four wheels from the mean steer angle (eq. 4.76-4.77).
 

@@ -18,10 +18,10 @@ down) are replaced by ISO ones; the physics is the same.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from awdcli.kernels import kernel
 
 
-@njit(cache=True)
+@kernel
 def table_lookup(x, xs, ys):
     """Piecewise-linear interpolation with linear extrapolation from the end segments.
 
@@ -53,7 +53,7 @@ def table_lookup(x, xs, ys):
     return ys[j] + t * (ys[j + 1] - ys[j])
 
 
-@njit(cache=True)
+@kernel
 def corner_points(z, R, vel, params, out_Z, out_dZ):
     """Road-frame height and vertical speed of the body's four hub attachment points.
 
@@ -82,7 +82,7 @@ def corner_points(z, R, vel, params, out_Z, out_dZ):
         out_dZ[i] = R[2, 0] * vx + R[2, 1] * vy + R[2, 2] * vz
 
 
-@njit(cache=True)
+@kernel
 def suspension_forces(zw, dzw, Z, dZ, params, out_F, out_s):
     """Suspension force at each corner, spring plus damper (eq. 4.16, 4.27).
 
@@ -106,7 +106,7 @@ def suspension_forces(zw, dzw, Z, dZ, params, out_F, out_s):
         out_s[i] = s
 
 
-@njit(cache=True)
+@kernel
 def unsprung_accelerations(F_susp, Fz_tyre, F_soil_damping, F_link, grade, camber, params, out):
     """Vertical acceleration of the four unsprung masses (eq. 4.17-4.24).
 

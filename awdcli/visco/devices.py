@@ -38,18 +38,18 @@ derivatives [per s]) and ``out_channels`` (unit channels).
 
 from __future__ import annotations
 
-import numba
 
+from awdcli.kernels import kernel
 from awdcli.visco.unit import unit_rhs
 
 
-@numba.njit(cache=True)
+@kernel
 def vc_relative_speed(w_a_radps, w_b_radps):
     """Relative speed across a viscous coupling between shafts a and b, eq. 6.27 [rad/s]."""
     return w_a_radps - w_b_radps  # eq. 6.27
 
 
-@numba.njit(cache=True)
+@kernel
 def vc_torques(t_unit_Nm):
     """Torques on shafts a and b from a viscous coupling (eq. 6.27).
 
@@ -66,14 +66,14 @@ def vc_torques(t_unit_Nm):
     return -t_unit_Nm, t_unit_Nm  # eq. 6.27
 
 
-@numba.njit(cache=True)
+@kernel
 def lsd_stc_relative_speed(w_left_radps, w_right_radps):
     """Relative speed of a shaft-to-carrier unit: right side gear minus carrier [rad/s]."""
     w_carrier = 0.5 * (w_left_radps + w_right_radps)
     return w_right_radps - w_carrier  # eq. 6.11
 
 
-@numba.njit(cache=True)
+@kernel
 def side_gear_split(t_in_Nm, bias_Nm):
     """Side-gear torques ``(T_left, T_right)`` [N m] of a differential.
 
@@ -84,7 +84,7 @@ def side_gear_split(t_in_Nm, bias_Nm):
     return 0.5 * (t_in_Nm + bias_Nm), 0.5 * (t_in_Nm - bias_Nm)  # eq. 6.1 + 6.2, 6.6 + 6.7
 
 
-@numba.njit(cache=True)
+@kernel
 def lsd_stc_split(t_in_Nm, t_unit_Nm):
     """``(T_left, T_right)`` [N m] of a shaft-to-carrier viscous LSD, eq. 6.1-6.5.
 
@@ -94,13 +94,13 @@ def lsd_stc_split(t_in_Nm, t_unit_Nm):
     return side_gear_split(t_in_Nm, t_unit_Nm)  # eq. 6.3, 6.4
 
 
-@numba.njit(cache=True)
+@kernel
 def lsd_sts_relative_speed(w_left_radps, w_right_radps):
     """Relative speed of a shaft-to-shaft unit: right minus left side gear [rad/s]."""
     return w_right_radps - w_left_radps  # eq. 6.12
 
 
-@numba.njit(cache=True)
+@kernel
 def lsd_sts_split(t_in_Nm, t_unit_Nm):
     """``(T_left, T_right)`` [N m] of a shaft-to-shaft viscous LSD, eq. 6.6-6.10.
 
@@ -110,7 +110,7 @@ def lsd_sts_split(t_in_Nm, t_unit_Nm):
     return side_gear_split(t_in_Nm, 2.0 * t_unit_Nm)  # eq. 6.8, 6.9
 
 
-@numba.njit(cache=True)
+@kernel
 def planetary_carrier_speed(w_sun_radps, w_ring_radps, ring_to_sun):
     """Carrier speed of a single-pinion planetary set, eq. 6.17 [rad/s].
 
@@ -124,13 +124,13 @@ def planetary_carrier_speed(w_sun_radps, w_ring_radps, ring_to_sun):
     return (w_sun_radps + ring_to_sun * w_ring_radps) / (1.0 + ring_to_sun)  # eq. 6.17
 
 
-@numba.njit(cache=True)
+@kernel
 def planetary_relative_speed(w_sun_radps, w_ring_radps):
     """Relative speed of a viscous unit between sun and ring [rad/s]."""
     return w_sun_radps - w_ring_radps
 
 
-@numba.njit(cache=True)
+@kernel
 def planetary_split(t_in_Nm, split_ratio, t_unit_Nm):
     """Front (sun) and rear (ring) torques of a planetary centre differential, eq. 6.18-6.21.
 
@@ -160,27 +160,27 @@ def split_ratio_from_gears(ring_to_sun: float) -> float:
     return 1.0 / ring_to_sun  # eq. 6.18, 6.19
 
 
-@numba.njit(cache=True)
+@kernel
 def vc_rhs(w_a_radps, w_b_radps, x_unit, p, out_dx, out_channels):
     """Viscous coupling between shafts a and b: ``(T_a, T_b)`` [N m] (eq. 6.27)."""
     return vc_torques(unit_rhs(vc_relative_speed(w_a_radps, w_b_radps), x_unit, p, out_dx, out_channels))
 
 
-@numba.njit(cache=True)
+@kernel
 def lsd_stc_rhs(w_left_radps, w_right_radps, t_in_Nm, x_unit, p, out_dx, out_channels):
     """Shaft-to-carrier viscous LSD: ``(T_left, T_right)`` [N m] (eq. 6.1-6.5, 6.11)."""
     dw = lsd_stc_relative_speed(w_left_radps, w_right_radps)
     return lsd_stc_split(t_in_Nm, unit_rhs(dw, x_unit, p, out_dx, out_channels))
 
 
-@numba.njit(cache=True)
+@kernel
 def lsd_sts_rhs(w_left_radps, w_right_radps, t_in_Nm, x_unit, p, out_dx, out_channels):
     """Shaft-to-shaft viscous LSD: ``(T_left, T_right)`` [N m] (eq. 6.6-6.12)."""
     dw = lsd_sts_relative_speed(w_left_radps, w_right_radps)
     return lsd_sts_split(t_in_Nm, unit_rhs(dw, x_unit, p, out_dx, out_channels))
 
 
-@numba.njit(cache=True)
+@kernel
 def planetary_rhs(w_sun_radps, w_ring_radps, t_in_Nm, split_ratio, x_unit, p, out_dx, out_channels):
     """Planetary centre differential with a viscous unit between sun and ring:
     ``(T_front, T_rear)`` [N m] (eq. 6.13-6.21); ``split_ratio`` is ``xi`` of eq. 6.19 [-]."""

@@ -60,14 +60,14 @@ from __future__ import annotations
 
 import math
 
-import numba
 
+from awdcli.kernels import kernel
 from awdcli.visco.params import UnitParams
 from awdcli.visco.rheology import shear_factor
 from awdcli.visco.shear import face_moments, fluid_state
 
 
-@numba.njit(cache=True)
+@kernel
 def wedge_factor(k):
     """``ln(1 + k) - 2 k / (2 + k)`` with its series for small ``|k|`` [-].
 
@@ -89,7 +89,7 @@ def wedge_factor(k):
     return math.log1p(k) - 2.0 * k / (2.0 + k)
 
 
-@numba.njit(cache=True)
+@kernel
 def slider_load(mu_Pas, u_mps, length_m, h_in_m, h_out_m):
     """Load per unit depth of a fixed-incline slider bearing, eq. 5.56.
 
@@ -115,13 +115,13 @@ def slider_load(mu_Pas, u_mps, length_m, h_in_m, h_out_m):
     return 6.0 * mu_Pas * u_mps * length_m**2 / h_out_m**2 * wedge_factor(k) / (k * k) if k != 0.0 else 0.0
 
 
-@numba.njit(cache=True)
+@kernel
 def torsional_rigidity(p: UnitParams):
     """K G of one tab (thin strip ``G l t^3 / 3``) [N m^2]."""
     return p.shear_modulus_Pa * p.tab_width_m * p.plate_thickness_m**3 / 3.0
 
 
-@numba.njit(cache=True)
+@kernel
 def twist_from_moments(diff_Pam2, p: UnitParams):
     """Tip twist [rad] of a tab from the difference ``diff_Pam2`` [Pa m^2] of the twist
     moments ``int tau (r - r_slot) dr`` of side 2 and side 1 (:func:`awdcli.visco.shear.face_moments`):
@@ -129,7 +129,7 @@ def twist_from_moments(diff_Pam2, p: UnitParams):
     return diff_Pam2 * p.tab_width_m * 0.5 * p.plate_thickness_m / torsional_rigidity(p)  # eq. 5.85
 
 
-@numba.njit(cache=True)
+@kernel
 def shear_twist(w_radps, s1_m, s2_m, temp_K, p: UnitParams):
     """Tip twist [rad] of a tab from the differential shear of its two faces, eq. 5.82-5.85.
 
@@ -141,7 +141,7 @@ def shear_twist(w_radps, s1_m, s2_m, temp_K, p: UnitParams):
     return shear_twist_props(w_radps, s1_m, s2_m, mu0, gc, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def shear_twist_props(w_radps, s1_m, s2_m, mu0, gc, p: UnitParams):
     """:func:`shear_twist` [rad] with the fluid's zero-shear dynamic viscosity ``mu0``
     [Pa s] and critical shear rate ``gc`` [1/s] at the core temperature given."""
@@ -153,7 +153,7 @@ def shear_twist_props(w_radps, s1_m, s2_m, mu0, gc, p: UnitParams):
     return twist_from_moments(diff, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def coulomb_twist(contact_force_N, p: UnitParams):
     """Tip twist ``eta F_n t L / (4 K G)`` [rad] of a tab from the friction at its rubbing
     leading edge, eq. 5.86-5.87, for the contact force ``contact_force_N`` of one tab [N]
@@ -162,7 +162,7 @@ def coulomb_twist(contact_force_N, p: UnitParams):
     return p.coulomb_friction * contact_force_N * p.plate_thickness_m * length / (4.0 * torsional_rigidity(p))
 
 
-@numba.njit(cache=True)
+@kernel
 def coulomb_torque(contact_force_N, p: UnitParams):
     """Magnitude of the Coulomb torque of all inner plates [N m], eq. 5.73-5.77, for the
     contact force ``contact_force_N`` of one tab [N] (>= 0)."""
@@ -173,13 +173,13 @@ def coulomb_torque(contact_force_N, p: UnitParams):
     return p.n_inner * t_plate
 
 
-@numba.njit(cache=True)
+@kernel
 def xi_stop(p: UnitParams):
     """Plate position at which a tab's leading edge touches the outer plate [-]."""
     return 1.0 - (0.5 * p.edge_height_m + p.contact_film_m) / p.gap_m
 
 
-@numba.njit(cache=True)
+@kernel
 def axial_force(w_radps, xi, twist_rad, temp_K, p_bulk_Pa, p: UnitParams):
     """Net axial force on one tab towards side 3 and the squeeze-film damping.
 
@@ -211,7 +211,7 @@ def axial_force(w_radps, xi, twist_rad, temp_K, p_bulk_Pa, p: UnitParams):
     return axial_force_props(w_radps, xi, twist_rad, mu0, gc, p_bulk_Pa, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def axial_force_props(w_radps, xi, twist_rad, mu0, gc, p_bulk_Pa, p: UnitParams):
     """:func:`axial_force` with the fluid's zero-shear dynamic viscosity ``mu0`` [Pa s] and
     critical shear rate ``gc`` [1/s] at the core temperature given."""
@@ -224,7 +224,7 @@ def axial_force_props(w_radps, xi, twist_rad, mu0, gc, p_bulk_Pa, p: UnitParams)
     return axial_force_films(w_radps, xi, twist_rad, mu1, mu2, p_bulk_Pa, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def axial_force_films(w_radps, xi, twist_rad, mu1, mu2, p_bulk_Pa, p: UnitParams):
     """:func:`axial_force` with the viscosities of the side-1 and side-2 films given
     (``mu1``, ``mu2`` [Pa s]: eq. 5.4 at the films' shear rate ``U / h``, ``U = |w| r_out``)."""

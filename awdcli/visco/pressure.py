@@ -25,12 +25,12 @@ from __future__ import annotations
 
 import math
 
-import numba
 
+from awdcli.kernels import kernel
 from awdcli.visco.params import UnitParams
 
 
-@numba.njit(cache=True)
+@kernel
 def free_volumes(temp_K, p: UnitParams):
     """Uncompressed fluid volume and housing void volume at a core temperature ``temp_K`` [K].
 
@@ -47,7 +47,7 @@ def free_volumes(temp_K, p: UnitParams):
     return v_ff, v_h
 
 
-@numba.njit(cache=True)
+@kernel
 def free_void_fraction(temp_K, p: UnitParams):
     """Housing void the uncompressed fluid leaves, over the housing void volume [-].
 
@@ -62,7 +62,7 @@ def free_void_fraction(temp_K, p: UnitParams):
     return (v_h - v_ff) / v_h
 
 
-@numba.njit(cache=True)
+@kernel
 def bulk_state(temp_K, p: UnitParams):
     """Bulk pressure and air volume at a core temperature.
 
@@ -100,7 +100,7 @@ def bulk_state(temp_K, p: UnitParams):
     return p0 + g, v_h - v_fl, v_fl, v_h
 
 
-@numba.njit(cache=True)
+@kernel
 def liquid_pressure_rise(temp_K, p: UnitParams):
     """Pressure rise of the liquid phase alone, eq. 5.72 (no air left).
 

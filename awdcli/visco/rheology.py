@@ -68,7 +68,7 @@ assumption used for the bulk pressure, eq. 5.64-5.66), integrated exactly:
 ``V_T = V_0 exp(beta (T - T0))`` and ``rho_T = rho0 exp(-beta (T - T0))``.
 
 The reference temperature ``T0`` is a parameter (``ref_temp_K``, 298.15 K in the thesis and
-by default).  Kernels are ``numba.njit(cache=True)`` scalar functions taking a
+by default).  Kernels are compiled scalar functions (:data:`awdcli.kernels.kernel`) taking a
 :class:`FluidParams` tuple; the ``*_array`` wrappers broadcast numpy arrays;
 :func:`from_config` builds the tuple from a fluid file.
 """
@@ -78,8 +78,9 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import numba
 import numpy as np
+
+from awdcli.kernels import allocating_kernel, kernel
 
 T_NOMINAL_K = 298.15
 """Nominal temperature of the nominal viscosity and density, 25 C [K]."""
@@ -295,7 +296,7 @@ def from_config(fluid, shift_critical_rate: bool = False) -> FluidParams:
 # --------------------------------------------------------------------------------------
 
 
-@numba.njit(cache=True)
+@allocating_kernel  # also on arrays, returning a new one
 def nu_loglog(temp_K, nu0_m2ps, loglog_constant_A, ref_temp_K):
     """Zero-shear kinematic viscosity by the one-constant log-log law [m^2/s].
 
@@ -309,7 +310,7 @@ def nu_loglog(temp_K, nu0_m2ps, loglog_constant_A, ref_temp_K):
     return KCST_M2PS * 10.0**log_nu
 
 
-@numba.njit(cache=True)
+@kernel
 def dow_corning_slope(nu0_m2ps, slope_K):
     """Slope B of the Dow Corning law [K]: ``slope_K`` if > 0, else the thesis's.
 
@@ -320,7 +321,7 @@ def dow_corning_slope(nu0_m2ps, slope_K):
     return DOW_CORNING_SLOPE_K + DOW_CORNING_SLOPE_PER_CST_K * (nu0_m2ps / CST_M2PS)
 
 
-@numba.njit(cache=True)
+@allocating_kernel  # also on arrays, returning a new one
 def nu_dow_corning(temp_K, nu0_m2ps, ref_temp_K, slope_K):
     """Zero-shear kinematic viscosity by the Dow Corning law, normalised at T0 [m^2/s].
 
@@ -333,7 +334,7 @@ def nu_dow_corning(temp_K, nu0_m2ps, ref_temp_K, slope_K):
     return nu0_m2ps * 10.0 ** (b_K * (1.0 / temp_K - 1.0 / ref_temp_K))
 
 
-@numba.njit(cache=True)
+@kernel
 def nu_zero_shear(temp_K, p):
     """Zero-shear kinematic viscosity at a temperature, by the fluid's law [m^2/s]."""
     if p.temperature_law == LAW_DOW_CORNING:
@@ -341,7 +342,7 @@ def nu_zero_shear(temp_K, p):
     return nu_loglog(temp_K, p.nu0_m2ps, p.loglog_constant_A, p.ref_temp_K)
 
 
-@numba.njit(cache=True)
+@kernel
 def _critical_rate_at(nu_t_m2ps, p):
     """Critical shear rate [1/s] where the zero-shear viscosity is ``nu_t_m2ps`` [m^2/s]."""
     if p.shift_critical_rate:
@@ -349,7 +350,7 @@ def _critical_rate_at(nu_t_m2ps, p):
     return p.shear_rate_crit_1ps
 
 
-@numba.njit(cache=True)
+@kernel
 def critical_shear_rate(temp_K, p):
     """Critical shear rate of eq. 5.4 at a temperature [1/s].
 
@@ -358,7 +359,7 @@ def critical_shear_rate(temp_K, p):
     return _critical_rate_at(nu_zero_shear(temp_K, p), p)
 
 
-@numba.njit(cache=True)
+@kernel
 def shear_factor(shear_rate_1ps, shear_rate_crit_1ps, slope_m):
     """Tung-Linden shear-thinning factor nu/nu_T, eq. 5.4 [-].
 
@@ -369,7 +370,7 @@ def shear_factor(shear_rate_1ps, shear_rate_crit_1ps, slope_m):
     return (1.0 + abs(shear_rate_1ps) / shear_rate_crit_1ps) ** slope_m
 
 
-@numba.njit(cache=True)
+@kernel
 def shear_factor_high_rate(shear_rate_1ps, shear_rate_crit_1ps, slope_m):
     """High-shear-rate asymptote of the shear factor, eq. 5.5 [-].
 
@@ -379,21 +380,21 @@ def shear_factor_high_rate(shear_rate_1ps, shear_rate_crit_1ps, slope_m):
     return (abs(shear_rate_1ps) / shear_rate_crit_1ps) ** slope_m
 
 
-@numba.njit(cache=True)
+@kernel
 def kinematic_viscosity(shear_rate_1ps, temp_K, p):
     """Apparent kinematic viscosity (eq. 5.1/5.2 with 5.4) [m^2/s]."""
     nu_t = nu_zero_shear(temp_K, p)
     return nu_t * shear_factor(shear_rate_1ps, _critical_rate_at(nu_t, p), p.slope_m)
 
 
-@numba.njit(cache=True)
+@kernel
 def density(temp_K, p):
     """Fluid density ``rho0 * exp(-beta (T - T0))`` [kg/m^3]."""
     # eq. 5.66 integrated: the mass is constant while the volume grows
     return p.density_kgpm3 * math.exp(-p.expansion_1pK * (temp_K - p.ref_temp_K))
 
 
-@numba.njit(cache=True)
+@kernel
 def volume_ratio(temp_K, p):
     """Fluid volume relative to its volume at T0, ``exp(beta (T - T0))`` [-].
 
@@ -403,13 +404,13 @@ def volume_ratio(temp_K, p):
     return math.exp(p.expansion_1pK * (temp_K - p.ref_temp_K))
 
 
-@numba.njit(cache=True)
+@kernel
 def dynamic_viscosity(shear_rate_1ps, temp_K, p):
     """Apparent dynamic viscosity mu = rho nu [Pa s]."""
     return density(temp_K, p) * kinematic_viscosity(shear_rate_1ps, temp_K, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def shear_stress(shear_rate_1ps, temp_K, p):
     """Shear stress tau = mu(gamma, T) gamma, signed like the shear rate [Pa]."""
     return dynamic_viscosity(shear_rate_1ps, temp_K, p) * shear_rate_1ps
@@ -427,7 +428,7 @@ _NU, _NU0, _GC, _RHO, _TAU, _MU = range(6)
 """Property codes of :func:`_property`."""
 
 
-@numba.njit(cache=True)
+@kernel
 def _property(kind, rate, temp, p):
     if kind == _NU:
         return kinematic_viscosity(rate, temp, p)
@@ -442,7 +443,7 @@ def _property(kind, rate, temp, p):
     return dynamic_viscosity(rate, temp, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def _property_loop(kind, rate, temp, p, out):
     for i in range(rate.size):
         out[i] = _property(kind, rate[i], temp[i], p)

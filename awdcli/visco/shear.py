@@ -33,9 +33,9 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from awdcli.kernels import kernel, kernel_inline
 from awdcli.visco.params import (
     MODEL_NEWTONIAN,
     SHEAR_LAW_POWER,
@@ -44,7 +44,7 @@ from awdcli.visco.params import (
 from awdcli.visco.rheology import critical_shear_rate, density, nu_zero_shear
 
 
-@numba.njit(cache=True)
+@kernel
 def torque_newtonian(w_radps, gap_m, mu_Pas, r_in_m, r_out_m, area_factor):
     """Newtonian torque of one shear surface, eq. 5.10 with K_p (5.11).
 
@@ -70,7 +70,7 @@ def torque_newtonian(w_radps, gap_m, mu_Pas, r_in_m, r_out_m, area_factor):
     return math.pi * area_factor * mu_Pas * w_radps * (r_out_m**4 - r_in_m**4) / (2.0 * gap_m)
 
 
-@numba.njit(cache=True)
+@kernel
 def torque_power_law(w_radps, gap_m, rho, nu_T, gc, m, r_in_m, r_out_m, area_factor):
     """Isothermal non-Newtonian torque of one shear surface, eq. 5.15-5.17.
 
@@ -90,7 +90,7 @@ def torque_power_law(w_radps, gap_m, rho, nu_T, gc, m, r_in_m, r_out_m, area_fac
     return math.copysign(k_s * abs(w_radps) ** (1.0 + m), w_radps)
 
 
-@numba.njit(cache=True)
+@kernel
 def fluid_state(temp_K, f):
     """Zero-shear dynamic viscosity [Pa s] and critical shear rate [1/s] at ``temp_K`` [K].
 
@@ -106,7 +106,7 @@ N_SERIES = 28
 """Terms of that series (``0.25^28``: below the double precision)."""
 
 
-@numba.njit(cache=True)
+@kernel
 def tl_primitives(t, m):
     """``Phi_1, Phi_2, Phi_3`` of ``t`` and ``(1 + t)^m``, with
     ``Phi_k(t) = int_0^t (1 + s)^m s^k ds`` (the Tung-Linden integrals, eq. 5.4).
@@ -145,7 +145,7 @@ def tl_primitives(t, m):
     return e1 - e0, e2 - 2.0 * e1 + e0, e3 - 3.0 * e2 + 3.0 * e1 - e0, a / u
 
 
-@numba.njit(cache=True)
+@kernel
 def _torque_series(z, m, r_a, r_b):
     """``sum_j c_j z^j (r_b^(j+4) - r_a^(j+4)) / (j+4)`` and the same with the factor
     ``(j + 1)``: the torque moment over ``mu0 gc z`` and its slope over ``mu0 / S`` for
@@ -167,7 +167,7 @@ def _torque_series(z, m, r_a, r_b):
     return acc, dacc
 
 
-@numba.njit(cache=True)
+@kernel
 def _twist_series(z, m, r_s, r_o):
     """``sum_j c_j z^j int_{r_s}^{r_o} r^(j+1) (r - r_s) dr``: the twist moment over
     ``mu0 gc z`` for ``z r_o`` < :data:`T_SERIES`."""
@@ -185,7 +185,7 @@ def _twist_series(z, m, r_s, r_o):
     return acc
 
 
-@numba.njit(cache=True)
+@kernel
 def face_moments(aw_radps, gap_m, mu0_Pas, gc, m, r_in_m, r_slot_m, r_out_m, with_twist):
     """The Tung-Linden integrals of one face (eq. 5.4, 5.6-5.8, 5.83-5.85).
 
@@ -228,7 +228,7 @@ def face_moments(aw_radps, gap_m, mu0_Pas, gc, m, r_in_m, r_slot_m, r_out_m, wit
     return torque, slope, twist, f_out
 
 
-@numba.njit(cache=True)
+@kernel
 def torque_tung_linden(w_radps, gap_m, rho, nu_T, gc, m, r_in_m, r_out_m, area_factor):
     """Non-Newtonian torque of one shear surface with eq. 5.4, eq. 5.13 in closed form.
 
@@ -238,7 +238,7 @@ def torque_tung_linden(w_radps, gap_m, rho, nu_T, gc, m, r_in_m, r_out_m, area_f
     return math.copysign(2.0 * math.pi * area_factor * moment, w_radps)  # eq. 5.6, 5.11
 
 
-@numba.njit(cache=True)
+@kernel
 def face_torque(w_radps, gap_m, temp_K, p: UnitParams):
     """Torque of one shear surface at the unit's model level.
 
@@ -262,7 +262,7 @@ def face_torque(w_radps, gap_m, temp_K, p: UnitParams):
     return face_torque_props(w_radps, gap_m, rho, nu_T, gc, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def fluid_props(temp_K, p: UnitParams):
     """Density [kg/m^3], zero-shear kinematic viscosity [m^2/s] and critical shear rate
     [1/s] (0 at the Newtonian level, which does not use it) of the unit's fluid at
@@ -276,7 +276,7 @@ def fluid_props(temp_K, p: UnitParams):
     return rho, nu_T, gc
 
 
-@numba.njit(cache=True)
+@kernel
 def face_torque_props(w_radps, gap_m, rho, nu_T, gc, p: UnitParams):
     """:func:`face_torque` [N m] with the fluid properties of :func:`fluid_props` given
     (``rho`` [kg/m^3], ``nu_T`` [m^2/s], ``gc`` [1/s])."""
@@ -288,7 +288,7 @@ def face_torque_props(w_radps, gap_m, rho, nu_T, gc, p: UnitParams):
     return torque_tung_linden(w_radps, gap_m, rho, nu_T, gc, f.slope_m, p.r_in_m, p.r_out_m, p.area_factor)
 
 
-@numba.njit(cache=True)
+@kernel
 def pack_torque(w_radps, xi, temp_K, p: UnitParams):
     """Viscous torque ``N_inner (T(S (1 + xi)) + T(S (1 - xi)))`` of the whole pack [N m].
 
@@ -300,7 +300,7 @@ def pack_torque(w_radps, xi, temp_K, p: UnitParams):
     return pack_torque_props(w_radps, xi, rho, nu_T, gc, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def pack_torque_props(w_radps, xi, rho, nu_T, gc, p: UnitParams):
     """:func:`pack_torque` [N m] with the fluid properties of :func:`fluid_props` given
     (the two faces share them; with the plates centred they carry the same torque)."""
@@ -311,7 +311,7 @@ def pack_torque_props(w_radps, xi, rho, nu_T, gc, p: UnitParams):
     return p.n_inner * (t1 + t2)
 
 
-@numba.njit(cache=True, inline="always")
+@kernel_inline
 def face_torque_from_moments(w_radps, moment, slope, p: UnitParams):
     """One face's torque [N m] (sign of ``w_radps``) and its slope d/dw [N m s/rad] from the
     torque integral and its slope of :func:`face_moments`: ``2 pi K_p`` times them."""
@@ -319,7 +319,7 @@ def face_torque_from_moments(w_radps, moment, slope, p: UnitParams):
     return math.copysign(k * moment, w_radps), k * slope  # eq. 5.6, 5.11
 
 
-@numba.njit(cache=True)
+@kernel
 def face_torque_slope_props(w_radps, gap_m, rho, nu_T, gc, p: UnitParams):
     """:func:`face_torque_props` [N m] and its derivative d/dw [N m s/rad] (>= 0; for the
     power law of eq. 5.15 infinite at w = 0 when m < 0)."""
@@ -343,7 +343,7 @@ def face_torque_slope_props(w_radps, gap_m, rho, nu_T, gc, p: UnitParams):
     return face_torque_from_moments(w_radps, moment, slope, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def pack_torque_slope_props(w_radps, xi, rho, nu_T, gc, p: UnitParams):
     """:func:`pack_torque_props` [N m] and its derivative d/dw [N m s/rad]."""
     s1 = p.gap_m * (1.0 + xi)
@@ -356,7 +356,7 @@ def pack_torque_slope_props(w_radps, xi, rho, nu_T, gc, p: UnitParams):
     return p.n_inner * (t1 + t2), p.n_inner * (d1 + d2)
 
 
-@numba.njit(cache=True)
+@kernel
 def _pack_torque_loop(w, xi, temp, p, out):
     for i in range(w.size):
         out[i] = pack_torque(w[i], xi[i], temp[i], p)

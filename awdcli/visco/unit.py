@@ -61,9 +61,9 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from awdcli.kernels import kernel
 from awdcli.visco.hump import (
     axial_force_films,
     coulomb_torque,
@@ -133,7 +133,7 @@ KELVIN = 273.15
 """0 C in kelvin [K]."""
 
 
-@numba.njit(cache=True)
+@kernel
 def _hump_forces(dw, xi, temp_K, p_bulk, mode, p):
     """Tab twist [rad], contact force per tab [N], net axial force per tab [N] and its
     squeeze-film damping [N s/m] at slip ``dw`` [rad/s], position ``xi`` [-], core
@@ -143,7 +143,7 @@ def _hump_forces(dw, xi, temp_K, p_bulk, mode, p):
     return _hump_forces_faces(dw, xi, rho * nu_T, gc, p_bulk, mode, twist_s, f1, f2, p)
 
 
-@numba.njit(cache=True)
+@kernel
 def _full_faces(dw, xi, rho, nu_T, gc, p):
     """What the full level needs of the two faces' Tung-Linden integrals, each face's
     integrals computed once (:func:`awdcli.visco.shear.face_moments`): the viscous pack torque
@@ -172,7 +172,7 @@ def _full_faces(dw, xi, rho, nu_T, gc, p):
     return t_visc, slope, twist_s, f1, f2
 
 
-@numba.njit(cache=True)
+@kernel
 def _hump_forces_faces(dw, xi, mu0, gc, p_bulk, mode, twist_s, f1, f2, p):
     """:func:`_hump_forces` with the zero-shear dynamic viscosity ``mu0`` [Pa s], the
     critical shear rate ``gc`` [1/s], the shear twist [rad] and the films' shear factors of
@@ -199,7 +199,7 @@ def _hump_forces_faces(dw, xi, mu0, gc, p_bulk, mode, twist_s, f1, f2, p):
     return twist, contact, force, damping
 
 
-@numba.njit(cache=True)
+@kernel
 def unit_props(x_unit, params: UnitParams):
     """Fluid properties of the unit at its core temperature, as :func:`awdcli.visco.shear.fluid_props`
     (density [kg/m^3], zero-shear kinematic viscosity [m^2/s], critical shear rate [1/s]):
@@ -208,7 +208,7 @@ def unit_props(x_unit, params: UnitParams):
     return fluid_props(x_unit[X_CORE_K], params)
 
 
-@numba.njit(cache=True)
+@kernel
 def unit_torque_slope_state(dw_radps, core_K, plate, mode, params: UnitParams, rho, nu_T, gc):
     """Torque [N m] of :func:`unit_rhs` (its return value alone) and the slope
     d(torque)/d(dw) of its viscous part [N m s/rad], from the unit's core temperature [K],
@@ -234,7 +234,7 @@ def unit_torque_slope_state(dw_radps, core_K, plate, mode, params: UnitParams, r
     return t_visc + t_coul, slope
 
 
-@numba.njit(cache=True)
+@kernel
 def unit_rhs(dw_radps, x_unit, params: UnitParams, out_dx, out_channels):
     """State derivatives, channels and torque of one unit (see the module docstring).
 
@@ -259,7 +259,7 @@ def unit_rhs(dw_radps, x_unit, params: UnitParams, out_dx, out_channels):
     return unit_rhs_props(dw_radps, x_unit, params, rho, nu_T, gc, out_dx, out_channels)
 
 
-@numba.njit(cache=True)
+@kernel
 def unit_rhs_props(dw_radps, x_unit, params: UnitParams, rho, nu_T, gc, out_dx, out_channels):
     """:func:`unit_rhs` with the fluid properties of :func:`unit_props` given."""
     p = params
@@ -320,7 +320,7 @@ def unit_rhs_props(dw_radps, x_unit, params: UnitParams, rho, nu_T, gc, out_dx, 
     return torque
 
 
-@numba.njit(cache=True)
+@kernel
 def update_mode(dw_radps, x_unit, params: UnitParams):
     """Switch the hump mode after a step (see the module docstring).
 

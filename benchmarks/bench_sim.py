@@ -5,34 +5,39 @@ the full model for each layout family, once with the compiled fixed-step RK4 (1 
 with solve_ivp, and prints simulated time / wall time.  The first run of each layout also
 compiles (numba caches the result), so every case is run once untimed first.
 
-Measured on the current model (30 s on clay, kernels at LLVM level 1, 2-core development
-machine, whose speed drifts by up to 30 % within minutes): in interleaved runs against the
-version with the 8-point quadrature of the shear integrals and the hump's four fixed-point
-iterations (docs/visco.md), O-VC-O 9.9-10.2x against 7.7-7.9x (2.93-3.04 s against
-3.78-3.92 s, -22 to -25 %; in the hump mode 58 % of the run), O-SS-O 10.4-10.9x against
-9.0-9.2x, O-SC-O 10.2-10.5x against 9.7-10.2x, O-O-O 12.5-12.9x against 12.3-12.5x (no
-unit, unchanged); in one run of every family at a slower moment of the machine 11.0-12.1x
-for the open, locked, static-split, FWD and RWD families and 8.4-10.0x for the three
-visco-lock families.  Before that: rk4 12.9-13.6x for the open,
-locked, static-split, FWD and RWD families, 10.2x O-SS-O, 10.0x O-SC-O and 7.95x O-VC-O
-in one run of every family; about 20 us per right-hand side
-without a visco-lock unit, 4 per 1 ms step plus the low-speed sub-steps of the launch, and
-about 30 us with one (each unit adds its rheology, bulk pressure, plate drift and edge contact
-of eq. 5.58, and the massless coordinate's Newton iterations, median 5 torque evaluations
-beyond the first).  The launch's sub-steps are sized from the slow wheels' spin stiffness
-(:mod:`awdcli.sim.fixed_step`): 12 % fewer right-hand sides than with the stiffness bound
-alone (142 000 to 124 700 for O-O-O), and in interleaved runs of the two versions (2 pairs
-each) -11 to -27 % time O-O-O, -10 to -16 % O-VC-O, -2 to -9 % O-SS-O, -9 to -13 % O-SC-O,
--11 to -26 % FWD.  Against the version before, in interleaved runs (best of 4): -5 % time
-O-O-O, -17 % O-VC-O, from the energy-audit powers computed only for the recorded rows and
-the scratch arrays of one block. Before the axle torque reactions, the energy audit and the hump physics
-of eq. 5.58 alone the same runs gave 12.3-14.2x and 11.5-12.0x (best of 3, a shared machine).
-LSODA 9-10x, RWD 5.7x, visco-lock families 1.4-1.6x (earlier model; there LSODA takes about
-10 000 right-hand sides per simulated second, each about 70 us called from Python, in
-segments of at most 5 ms for the units' hump-mode check).  In the rk4 loop the tyres'
-equilibrium is warm-started from each wheel's previous solution
-(:func:`awdcli.terra.contact.warm_start`), about 1.5 soil-force evaluations per wheel instead
-of 7.
+Measured on the current model (30 s on clay, 2-core development machine, whose speed drifts
+by up to a factor of 2 within minutes, so only interleaved runs compare versions), rk4, in
+five runs of every family (the version before: two, interleaved with the first two):
+
+================  ===============  ==========================================
+family            rk4 [x]          before the kernels ran without numba's
+                                   reference counting (same minutes)
+================  ===============  ==========================================
+O-O-O             10.4-14.9        8.3-10.6
+O-L-O, L-L-L      10.6-17.5        7.9-9.1
+O-O-O@30:70       14.0-15.5        8.8-9.6
+O-VC-O            8.6-12.3         4.8-8.4
+O-SS-O            8.0-12.8         5.1-7.7
+O-SC-O            8.1-13.1         6.7-8.0
+FWD, RWD          9.2-16.6         7.3-8.4
+================  ===============  ==========================================
+
+The low ends are runs at the machine's slow moments (the version before gave 4.8-8x in the
+same minutes); the channels of both versions are bit-identical.  The right-hand side and its
+sub-models allocate nothing and run without the runtime (:mod:`awdcli.kernels`): with it,
+every call of a sub-model counted the arrays of the parameter tuples it was passed up and
+down again, about a quarter of the run time.  The earlier steps: the 8-point quadrature of
+the visco-lock shear integrals and the hump's four fixed-point iterations (docs/visco.md),
+-22 to -25 % time O-VC-O; the launch's sub-steps sized from the slow wheels' spin
+stiffness (:mod:`awdcli.sim.fixed_step`), 12 % fewer right-hand sides (142 000 to 124 700
+for O-O-O); the energy-audit powers computed only for the recorded rows.  About 4
+right-hand sides per 1 ms step plus the launch's sub-steps; a visco-lock unit adds its
+rheology, bulk pressure, plate drift and edge contact (eq. 5.58) and the massless
+coordinate's Newton iterations.  In the rk4 loop the tyres' equilibrium is warm-started from
+each wheel's previous solution (:func:`awdcli.terra.contact.warm_start`), about 1.5
+soil-force evaluations per wheel instead of 7.  LSODA over the first 10 s (the launch):
+1.5-2.4x for O-O-O and RWD, 0.56-0.65x for O-VC-O (the units' hump-mode check ends its
+segments every 5 ms).
 
 Usage::
 

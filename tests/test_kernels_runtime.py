@@ -4,9 +4,9 @@ The right-hand side and everything it calls run without the runtime: they alloca
 their work space is carried by the parameter tuples, and the results are those of the
 allocating kernels they replace (the validation references, the channel hashes of the
 regression tests).  Here: every kernel states its runtime, a run of the fixed-step integrator
-allocates a fixed number of arrays per chunk whatever its number of steps, the work spaces do
-not carry values from one call to the next, and the scalar table look-up of the engine map is
-numpy's ``interp``.
+allocates a fixed number of arrays per chunk whatever its number of steps (between the
+clutch's stick attempts), the work spaces do not carry values from one call to the next, and
+the scalar table look-up of the engine map is numpy's and numba's ``interp``.
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ import awdcli
 from awdcli.drivetrain import kernel as K
 from awdcli.drivetrain.builder import build_drivetrain
 from awdcli.drivetrain.engine import table_interp
+from awdcli.kernels import allocating_kernel
 from awdcli.config import load_vehicle
 from awdcli.vehicle.chassis import N_CHASSIS_AUX, N_CHASSIS_STATE, chassis_derivatives_loaded, design_state
 from awdcli.vehicle.params import from_config
@@ -85,7 +86,9 @@ print(json.dumps(out))
 @pytest.mark.parametrize("layout", ["O-O-O", "O-VC-O"])
 def test_the_integrator_allocates_per_chunk_not_per_step(layout):
     """2 and 60 steps of the launch (the clutch slipping, the slow wheels' sub-steps, every
-    right-hand side): the same allocations, all freed.  With the allocating kernels each
+    right-hand side): the same allocations, all freed.  (A stick attempt of the clutch
+    allocates its trial copies, :func:`awdcli.sim.modes.stuck_margin`; none falls in these
+    60 ms.)  With the allocating kernels each
     right-hand side took a dozen arrays (its scratch, the drivetrain's vectors, the contact's
     scratch per wheel)."""
     env = dict(os.environ, NUMBA_NRT_STATS="1")
@@ -156,6 +159,47 @@ def test_drivetrain_without_its_work_space_is_refused(visco_drivetrain):
                  dt.visco, np.zeros(dt.n_state), np.zeros(K.N_CHANNELS))
 
 
+def test_no_work_space_carries_values_into_a_right_hand_side():
+    """Every work space of a model filled with NaN between two evaluations of the right-hand
+    side at the same state: the same derivatives, channels and events (a value read before it
+    is written would turn them NaN), for the launch of an open and a visco-lock layout."""
+    from awdcli.config import load_case
+    from awdcli.manoeuvres.plan import plan_manoeuvre
+    from awdcli.sim.model import rhs_eval
+    from awdcli.sim.run import prepare
+
+    for layout in ("O-O-O", "O-VC-O"):
+        case = load_case({"vehicle": "defender110", "soil": "clay", "layout": layout,
+                          "manoeuvre": {"type": "acceleration", "duration_s": 1.0},
+                          "solver": {"method": "rk4"}})
+        model, x0, dd0 = prepare(case, plan_manoeuvre(case.manoeuvre, case.vehicle)[0])
+        P = model.P
+        spaces = (P.wk, P.veh.scratch, P.net.scratch, P.topt.scratch)
+        assert all(w.size > 0 for w in spaces)
+        x = x0.copy()
+        x[P.wheel_state[0]] *= 1.2  # a front wheel spinning
+        first = rhs_eval(0.3, x, dd0.copy(), P, model.n_ch)
+        for w in spaces:
+            w[:] = np.nan
+        again = rhs_eval(0.3, x, dd0.copy(), P, model.n_ch)
+        for a, b in zip(first, again):
+            assert np.all(np.isfinite(a))
+            np.testing.assert_array_equal(a, b)
+
+
+def test_an_engine_table_the_look_up_cannot_read_is_refused():
+    from dataclasses import replace
+
+    from awdcli.drivetrain.builder import build_from_spec, spec_from_vehicle
+
+    spec = spec_from_vehicle(load_vehicle("defender110"), None)
+    speeds, torques = spec.engine_speed_radps, spec.engine_torque_Nm
+    for bad in ({"engine_torque_Nm": torques[:-1]}, {"engine_speed_radps": speeds[::-1]},
+                {"engine_speed_radps": (), "engine_torque_Nm": ()}):
+        with pytest.raises(ValueError, match="full-load table"):
+            build_from_spec(replace(spec, **bad), "O-O-O")
+
+
 _table = st.lists(st.floats(-1e4, 1e4, allow_nan=False), min_size=1, max_size=12, unique=True).map(sorted)
 
 
@@ -166,8 +210,15 @@ def test_table_interp_is_numpys_interp(xp, data):
     fp = np.array(data.draw(st.lists(st.floats(-1e6, 1e6, allow_nan=False), min_size=xp.size,
                                      max_size=xp.size)))
     lo, hi = xp[0] - 10.0, xp[-1] + 10.0
-    xs = list(xp) + [np.nan] + data.draw(st.lists(st.floats(lo, hi), min_size=1, max_size=10))
+    xs = list(xp) + [np.nan, np.inf, -np.inf] + data.draw(st.lists(st.floats(lo, hi), min_size=1,
+                                                                    max_size=10))
     for x in xs:
         got = table_interp(float(x), xp, fp)
-        want = float(np.interp(x, xp, fp))
-        assert (np.isnan(got) and np.isnan(want)) or got == want, (x, got, want)
+        for want in (float(np.interp(x, xp, fp)), float(_numba_interp(float(x), xp, fp))):
+            assert (np.isnan(got) and np.isnan(want)) or got == want, (x, got, want)
+
+
+@allocating_kernel
+def _numba_interp(x, xp, fp):
+    """numba's own ``np.interp``, the function :func:`table_interp` replaced in the kernels."""
+    return np.interp(x, xp, fp)

@@ -407,9 +407,13 @@ def build_from_spec(spec: DrivetrainSpec, layout="O-O-O", unit_models=None, unit
                         spec.shaft_backlash, ratio, eff, spec.transfer_ratio, spec.axle_ratio_front,
                         spec.axle_ratio_rear)
     net = net._replace(scratch=np.zeros(K.scratch_size(net.G.shape[2], net.unit_a.shape[0])))
+    speed, torque = np.asarray(spec.engine_speed_radps, float), np.asarray(spec.engine_torque_Nm, float)
+    if speed.ndim != 1 or speed.size < 1 or torque.shape != speed.shape or np.any(np.diff(speed) <= 0.0):
+        raise ValueError("the engine's full-load table needs one torque per speed and strictly "
+                         f"increasing speeds, got {speed.size} speeds and {torque.size} torques")
     eng = EngineParams(
-        speed_radps=np.asarray(spec.engine_speed_radps, float),
-        torque_Nm=np.asarray(spec.engine_torque_Nm, float),
+        speed_radps=speed,
+        torque_Nm=torque,
         idle_speed_radps=float(spec.idle_speed_radps), idle_band_radps=float(spec.idle_band_radps),
         governed_speed_radps=float(spec.governed_speed_radps),
         cutoff_speed_radps=float(spec.governed_speed_radps) * (1.0 + spec.governor_droop),

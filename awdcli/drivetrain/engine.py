@@ -97,9 +97,11 @@ def clutch_capacity(p, command, static):
 
 @kernel
 def table_interp(x, xp, fp):
-    """``np.interp(x, xp, fp)`` for a scalar ``x`` and increasing ``xp``: the same arithmetic
-    (end values held outside, a node's own value on it), without the array numba's ``np.interp``
-    allocates for its result."""
+    """``np.interp(x, xp, fp)`` for a scalar ``x``: the same arithmetic (end values held
+    outside, a node's own value on it), without the array numba's ``np.interp`` allocates for
+    its result.  ``xp`` increasing and as long as ``fp``, at least one node (checked where the
+    tables are built, :func:`awdcli.drivetrain.builder.build_from_spec`; the vehicle schema
+    asks for strictly increasing speeds)."""
     n = xp.shape[0]
     if n == 1:
         return fp[0]

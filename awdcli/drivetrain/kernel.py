@@ -323,7 +323,8 @@ def _units_offset(net):
 @kernel_inline
 def projection_scratch(net):
     """The two coordinate vectors of ``net.scratch`` that
-    :func:`awdcli.drivetrain.modes.project_speeds` works in."""
+    :func:`awdcli.drivetrain.modes.project_speeds` works in (for compiled callers: a view
+    returned to Python is boxed as the whole scratch array)."""
     nq = net.G.shape[2]
     o = _units_offset(net) + net.unit_a.shape[0] * _UNIT_SCRATCH
     return net.scratch[o:o + nq], net.scratch[o + nq:o + 2 * nq]

@@ -125,7 +125,7 @@ def clutch_crossing(x, dd, P, dx, h, clutch_cmd):
     return -s / ds
 
 
-@kernel_inline
+@allocating_kernel_inline
 def try_stick(t, x, dd, P, nch):
     """Stick a slipping clutch at ``(t, x)`` if the stuck mode's margin is >= 0 (eq. 4.82-4.83).
 
@@ -171,7 +171,7 @@ def update_modes(t, x, dd, P, nch):
     return flags
 
 
-@kernel_inline
+@allocating_kernel_inline
 def update_modes_into(t, x, dd, P, dx, ch, ev):
     """:func:`update_modes` with caller-provided ``rhs`` buffers ``dx``, ``ch``, ``ev``.
 

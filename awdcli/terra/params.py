@@ -115,7 +115,9 @@ class TerraOptions(NamedTuple):
     for :func:`awdcli.terra.contact.wheel_position_warm`.  :func:`make_options` gives every
     options tuple its own rows; warm starts stay off until a caller switches them on
     (:func:`awdcli.terra.contact.warm_start`).  ``scratch`` is the work space of one wheel's
-    evaluation (its values mean nothing between calls).
+    evaluation (its values mean nothing between calls); :func:`make_options` sizes it for the
+    nodes, the default (one array shared by tuples built without it) holds only the scalars,
+    with which the contact recomputes its node values instead of storing them.
     """
 
     rigid: bool = False         #: rigid wheel (3.11-3.16) instead of the elastic tyre

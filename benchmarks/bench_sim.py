@@ -24,7 +24,9 @@ FWD, RWD          9.2 / 14.7 / 16.6      7.3-8.4
 ================  =====================  ==========================================
 
 The low ends are runs at the machine's slow moments (the version before gave 4.8-8x in the
-same minutes); the channels of both versions are bit-identical.  The right-hand side and its
+same minutes).  At a quiet moment, ``--repeat 3``: 17.3x O-O-O, 17.1x O-L-O, 16.0x L-L-L,
+16.9x O-O-O@30:70, 12.0x O-VC-O, 13.0x O-SS-O, 13.4x O-SC-O, 16.2x FWD, 16.4x RWD; the version
+before, run next, 8.4-10.8x (8.8x O-VC-O, 10.2x O-O-O); the channels of both versions are bit-identical.  The right-hand side and its
 sub-models allocate nothing and run without the runtime (:mod:`awdcli.kernels`): with it,
 every call of a sub-model counted the arrays of the parameter tuples it was passed up and
 down again, about a quarter of the run time.  The earlier steps: the 8-point quadrature of

@@ -13,8 +13,8 @@ from awdcli.vehicle.body import (
     body_accelerations,
     body_derivatives,
     euler_rates,
-    gravity_direction,
     gravity_force_body,
+    gravity_vector,
     road_height,
     rotation,
 )
@@ -134,12 +134,11 @@ def test_rotation_matrix_and_euler_rates_consistent():
 
 
 def test_gravity_and_road():
-    n = np.empty(3)
-    gravity_direction(0.0, 0.0, n)
+    n = gravity_vector(0.0, 0.0)
     assert n == pytest.approx([0, 0, -1])
-    gravity_direction(0.1, 0.0, n)  # uphill: gravity pulls backwards
+    n = gravity_vector(0.1, 0.0)  # uphill: gravity pulls backwards
     assert n[0] == pytest.approx(-np.sin(0.1)) and n[2] == pytest.approx(-np.cos(0.1))
-    gravity_direction(0.0, 0.1, n)  # left side raised: gravity towards the right (-y)
+    n = gravity_vector(0.0, 0.1)  # left side raised: gravity towards the right (-y)
     assert n[1] == pytest.approx(-np.sin(0.1))
     out = np.empty(3)
     # body pitched nose-up by theta on level ground: weight has a -x body component

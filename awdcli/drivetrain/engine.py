@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+
 from awdcli.kernels import kernel
 
 
@@ -101,7 +102,9 @@ def table_interp(x, xp, fp):
     outside, a node's own value on it), without the array numba's ``np.interp`` allocates for
     its result.  ``xp`` increasing and as long as ``fp``, at least one node (checked where the
     tables are built, :func:`awdcli.drivetrain.builder.build_from_spec`; the vehicle schema
-    asks for strictly increasing speeds)."""
+    asks for strictly increasing speeds).  The driver's time tables have their own look-up
+    (``awdcli.sim.tables.table_linear``, with jumps at repeated times), in the layer above and
+    rounding differently from ``np.interp``, whose values the engine map keeps to the bit."""
     n = xp.shape[0]
     if n == 1:
         return fp[0]

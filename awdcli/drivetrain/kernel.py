@@ -24,10 +24,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from awdcli.kernels import kernel, kernel_inline
 from awdcli.drivetrain.engine import clutch_capacity, effective_throttle, engine_torque, friction_torque
 from awdcli.drivetrain.topology import N_ENGINE, N_GB_IN, N_GB_OUT, N_CENTRE, N_NODES, N_SHAFTS
 from awdcli.drivetrain.topology import N_PINION_F, N_PINION_R, N_TC_IN, N_WHEEL
+from awdcli.kernels import kernel, kernel_inline
 from awdcli.visco.unit import (
     N_UNIT_CHANNELS,
     N_UNIT_STATE,

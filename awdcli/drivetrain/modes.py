@@ -17,10 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from awdcli.kernels import allocating_kernel, kernel
 from awdcli.drivetrain.kernel import (CH_CLUTCH_MARGIN, CH_UNIT, N_CHANNELS, N_UNIT_CH, UNIT_CH_DW, derivs,
                                       projection_scratch)
 from awdcli.drivetrain.topology import N_ENGINE, N_GB_IN, N_SHAFTS
+from awdcli.kernels import allocating_kernel, kernel
 from awdcli.visco.unit import N_UNIT_STATE, update_mode
 
 

@@ -77,9 +77,9 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from awdcli.kernels import allocating_kernel, kernel, kernel_inline
 from awdcli.drivetrain import kernel as dtk
 from awdcli.drivetrain.topology import N_WHEEL
+from awdcli.kernels import allocating_kernel, kernel, kernel_inline
 from awdcli.sim.driver import (
     CMD_BRAKE,
     CMD_CLUTCH,

@@ -28,10 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from awdcli.kernels import allocating_kernel, allocating_kernel_inline, kernel, kernel_inline
 from awdcli.drivetrain import kernel as dtk
 from awdcli.drivetrain.modes import project_speeds
 from awdcli.drivetrain.topology import N_SHAFTS
+from awdcli.kernels import allocating_kernel, allocating_kernel_inline, kernel, kernel_inline
 from awdcli.sim.driver import DD_GEAR, LOAD_DONE, LOAD_HOLD_STARTED, driver_update, load_update
 from awdcli.sim.tables import table_hold
 from awdcli.sim.channels import CH_CLUTCH_CMD, CH_LOAD_CAPACITY, CH_NTF_FRONT, CH_NTF_REAR, N_VEHICLE_CH

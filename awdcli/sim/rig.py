@@ -28,9 +28,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from awdcli.kernels import allocating_kernel, kernel
 from awdcli.config.units import RPM
 from awdcli.errors import SimulationError
+from awdcli.kernels import allocating_kernel, kernel
 from awdcli.visco.hump import xi_stop
 from awdcli.visco.onset import edge_contact_index, hump_onset_index
 from awdcli.visco.params import MODEL_FULL, UnitParams

@@ -10,6 +10,7 @@ call them.
 from __future__ import annotations
 
 import numpy as np
+
 from awdcli.kernels import kernel
 
 

@@ -41,8 +41,9 @@ def _fmt(seconds: Optional[float]) -> str:
 
 
 #: Notices open (an inner one leaves the live display to the outer one), the compilations
-#: already reported by a closed inner notice, and the live displays of a study running (a
-#: notice does not start a second live display over one).
+#: already reported by a closed inner notice, the live displays of a study running (a
+#: notice does not start a second live display over one), and whether the outermost notice
+#: has shown itself.
 _OPEN = {"notices": 0, "reported": 0, "reported_s": 0.0, "live": 0, "shown": False}
 
 
@@ -71,16 +72,16 @@ def compile_notice(enabled: bool = True, stream=None, delay_s: float | None = No
 
     stream = stream or sys.stderr
     delay = NOTICE_DELAY_S if delay_s is None else float(delay_s)
-    state: dict = {"shown": False}
+    state: dict = {}
     lock = threading.Lock()
     nested = _OPEN["notices"] > 0
 
     def show() -> None:
         """Announce the compiling (at once, or from the delay's timer)."""
         with lock:
-            if state["shown"] or state.get("idle", True) or _OPEN["live"]:
+            if _OPEN["shown"] or state.get("idle", True) or _OPEN["live"]:
                 return
-            state["shown"] = _OPEN["shown"] = True
+            _OPEN["shown"] = True
             console = _console(stream)
             if not console.is_terminal:
                 print(f"{COMPILING}: about 85 s of CPU time, cached for later runs ...",
@@ -106,7 +107,7 @@ def compile_notice(enabled: bool = True, stream=None, delay_s: float | None = No
             bar = state.get("bar")
             if bar is not None:
                 bar.update(state["task"], completed=count, name=state["name"])
-        if state["shown"] or not was_idle:
+        if _OPEN["shown"] or not was_idle:
             return
         remaining = delay - watch.seconds
         if remaining <= 0.0:
@@ -143,7 +144,7 @@ def compile_notice(enabled: bool = True, stream=None, delay_s: float | None = No
         on_idle()
         count = watch.count - (_OPEN["reported"] - said)
         seconds = max(watch.seconds - (_OPEN["reported_s"] - said_s), 0.0)
-        shown = _OPEN["shown"]  # this notice's or an enclosing one's (set together)
+        shown = _OPEN["shown"]  # by the outermost notice, the only one that shows
         if _OPEN["notices"] == 0:
             _OPEN["shown"] = False
         if count > 0 and not failed and (shown or seconds >= delay):

@@ -105,7 +105,7 @@ from awdcli.terra import columns as C
 from awdcli.terra.slip import slip_state
 from awdcli.terra.soil import _shear_factor, loading_pressure, plastic_shift, sinkage_modulus
 from awdcli.terra.params import (N_CONTACT_NODE_VALUES, N_CONTACT_SCALARS, N_WARM, WARM_ON, WARM_S,
-                                 WARM_SLOPE, WARM_VALID)
+                                 WARM_SLOPE, WARM_VALID, contact_scratch_size)
 from awdcli.terra.tyre_law import radial_stiffness, tyre_deflection, tyre_force_cz
 from awdcli.terra.tyre_mode import (elastic_weight, flat_equivalent_deflection,
                                     rigid_ground_pressure, tyre_ground_pressure)
@@ -126,15 +126,16 @@ _A_PMAX = 5
 _A_ZEL = 6
 _N_A = N_CONTACT_SCALARS
 # per-node values stored after the _N_A scalars when the scratch array is long enough
-# (:func:`_scratch`): angle [rad], weight [rad], sin, cos [-], pressure [Pa]
+# (``TerraOptions.scratch``, :func:`_scratch_size`): angle [rad], weight [rad], sin, cos [-],
+# pressure [Pa]
 _N_NODE_VALS = N_CONTACT_NODE_VALUES
 
 
 @kernel_inline
 def _scratch_size(nodes, nodes_el):
-    """Length of a :func:`_scratch` array: the scalars and the values of every node of the
-    loading zone (``nodes``) and the elastic zone (``nodes_el``)."""
-    return _N_A + _N_NODE_VALS * (nodes.shape[0] + nodes_el.shape[0])
+    """Length of a work space (``TerraOptions.scratch``) that stores the values of every node
+    of the loading zone (``nodes``) and the elastic zone (``nodes_el``)."""
+    return contact_scratch_size(nodes.shape[0], nodes_el.shape[0])
 
 
 @kernel_inline
@@ -144,13 +145,6 @@ def _zone_nodes(zone, nodes, weights, nodes_el, weights_el):
     if zone == 0:
         return nodes, weights, 0
     return nodes_el, weights_el, nodes.shape[0]
-
-
-@kernel_inline
-def _scratch(opts):
-    """Scratch array of :func:`_soil_integrals` with room for the per-node values of the
-    options ``opts`` (:class:`awdcli.terra.params.TerraOptions`): the options' work space."""
-    return opts.scratch
 
 
 @kernel
@@ -219,7 +213,7 @@ def _soil_integrals(s, hr, radius, width, k, n, cb, z_r, p_pre, z_shift, rebound
     those of the elastic zone (:func:`awdcli.terra.params.make_options`).  Fills ``acc``
     with the vertical force [N], the compaction resistance [N], the substitution radius [m],
     the entry and exit angles [rad], the peak pressure [Pa] and the elastic rebound [m].
-    When ``acc`` is a :func:`_scratch` array, the contour nodes (angle, weight, sine,
+    When ``acc`` is long enough (:func:`_scratch_size`), the contour nodes (angle, weight, sine,
     cosine, pressure; the loading zone's, then the elastic zone's) follow, so that
     :func:`_finish` integrates the shear on the same nodes without evaluating them again.
     """
@@ -535,8 +529,8 @@ def _finish(h_rate, vx, vy, omega, rut_depth, rut_pressure, rut_passes, s, hr, f
     deflection [m], ``h_rate`` penetration rate [m/s]; other arguments as
     :func:`wheel_position`.
 
-    ``acc_valid``: ``acc`` already holds the soil integrals at (s, hr) (and, for a
-    :func:`_scratch` array, their contour nodes).
+    ``acc_valid``: ``acc`` already holds the soil integrals at (s, hr) (and, when it is
+    long enough, :func:`_scratch_size`, their contour nodes).
     """
     nodes = opts.nodes
     weights = opts.weights
@@ -756,7 +750,7 @@ def wheel_position_warm(pen_m, pen_rate_mps, vx_mps, vy_mps, omega_radps, rut_de
     if opts.wong_reece:
         wong_reece_position(h, pen_rate_mps, vx_mps, omega_radps, soil, tyre, opts, out)
         return
-    acc = _scratch(opts)
+    acc = opts.scratch
     valid = False
     if opts.rigid:
         s = hr
@@ -786,7 +780,7 @@ def wheel_load(fz_n, vx_mps, vy_mps, omega_radps, rut_depth_m, rut_pressure_pa, 
         wong_reece_load(fz_n, vx_mps, omega_radps, soil, tyre, opts, out)
         return
     radius = tyre.radius
-    acc = _scratch(opts)
+    acc = opts.scratch
     f = 0.0
     kind = 1
     n = soil.n

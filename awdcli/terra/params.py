@@ -36,6 +36,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from awdcli.kernels import kernel_inline
 from awdcli.terra.soil import (SHEAR_JANOSI_HANAMOTO, SHEAR_WONG_HUMPED, SINKAGE_BEKKER,
                                SINKAGE_REECE, sinkage_modulus)
 
@@ -106,6 +107,14 @@ MODE_BAND = 0.1
 #: each Gauss node of the loading and the elastic zone (:mod:`awdcli.terra.contact`).
 N_CONTACT_SCALARS = 7
 N_CONTACT_NODE_VALUES = 5
+
+
+@kernel_inline
+def contact_scratch_size(n_nodes, n_nodes_el):
+    """Length of ``TerraOptions.scratch`` that stores the node values of ``n_nodes`` loading-zone
+    and ``n_nodes_el`` elastic-zone Gauss points (a shorter one makes the contact recompute
+    them)."""
+    return N_CONTACT_SCALARS + N_CONTACT_NODE_VALUES * (n_nodes + n_nodes_el)
 
 
 class TerraOptions(NamedTuple):
@@ -191,7 +200,7 @@ def make_options(rigid: bool = False, wong_reece: bool = False, c1: float = 0.43
                         slip_sinkage_delta=float(slip_sinkage_delta),
                         mode_switch=bool(mode_switch), mode_band=float(mode_band),
                         curved_contact=bool(curved_contact), nodes_el=xe, weights_el=we,
-                        scratch=np.zeros(N_CONTACT_SCALARS + N_CONTACT_NODE_VALUES * (x.size + xe.size)))
+                        scratch=np.zeros(contact_scratch_size(x.size, xe.size)))
 
 
 # --------------------------------------------------------------------------- from_config

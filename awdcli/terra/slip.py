@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numba
+
 from awdcli.kernels import kernel
 
 

@@ -26,6 +26,7 @@ import math
 
 import numba
 import numpy as np
+
 from awdcli.kernels import kernel
 
 #: shear law selectors (``SoilParams.shear_law``)

@@ -19,6 +19,7 @@ from __future__ import annotations
 from awdcli.kernels import kernel
 
 
+
 @kernel
 def radial_stiffness(p_pa: float, a1: float, b1: float, b3: float, p_max: float) -> float:
     """Radial stiffness c_z [N/m] at inflation pressure ``p_pa`` [Pa]."""

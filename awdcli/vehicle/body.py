@@ -20,6 +20,7 @@ components printed in eq. 4.53 with the ISO signs: downhill backwards and toward
 from __future__ import annotations
 
 import numpy as np
+
 from awdcli.kernels import kernel
 
 
@@ -116,23 +117,19 @@ def position_rates(R, vel, out):
 
 @kernel
 def gravity_vector(grade, camber):
-    """Unit gravity vector in road axes (eq. 4.53, ISO signs) as a tuple ``(x, y, z)`` [-]
-    (:func:`gravity_direction`)."""
-    # eq. 4.53: n_G = (sin th_r cos ph_r, -sin ph_r, cos th_r cos ph_r) read in ISO axes
-    return -np.sin(grade) * np.cos(camber), -np.sin(camber), -np.cos(grade) * np.cos(camber)
-
-
-@kernel
-def gravity_direction(grade, camber, out):
     """Unit gravity vector in road axes for a road grade and camber (eq. 4.53, ISO signs).
 
     Parameters
     ----------
     grade : road inclination theta_r, positive uphill [rad]
     camber : road camber phi_r, positive raising the left side [rad]
-    out : (3,) filled with the unit vector [-]
+
+    Returns
+    -------
+    (x, y, z) : the unit vector's components [-]
     """
-    out[0], out[1], out[2] = gravity_vector(grade, camber)
+    # eq. 4.53: n_G = (sin th_r cos ph_r, -sin ph_r, cos th_r cos ph_r) read in ISO axes
+    return -np.sin(grade) * np.cos(camber), -np.sin(camber), -np.cos(grade) * np.cos(camber)
 
 
 @kernel

@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from awdcli.kernels import kernel
 from awdcli.errors import InputError
+from awdcli.kernels import kernel
 
 
 @kernel

@@ -18,6 +18,7 @@ down) are replaced by ISO ones; the physics is the same.
 from __future__ import annotations
 
 import numpy as np
+
 from awdcli.kernels import kernel
 
 

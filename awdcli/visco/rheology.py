@@ -82,6 +82,7 @@ import numpy as np
 
 from awdcli.kernels import allocating_kernel, kernel
 
+
 T_NOMINAL_K = 298.15
 """Nominal temperature of the nominal viscosity and density, 25 C [K]."""
 
